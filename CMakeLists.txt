@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(sphlub VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(SPHLUB_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SPHLUB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPHLUB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(HDF5 COMPONENTS C)
+find_package(OpenMP)
+message(STATUS "sphlub: HDF5 ${HDF5_FOUND}, OpenMP ${OpenMP_CXX_FOUND}")
+
+# Warnings and sanitizers as INTERFACE targets, linked PRIVATE.
+add_library(sphlub_warnings INTERFACE)
+target_compile_options(sphlub_warnings INTERFACE -Wall -Wextra -Wpedantic)
+add_library(sphlub_sanitizers INTERFACE)
+if(SPHLUB_SANITIZE)
+  target_compile_options(sphlub_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(sphlub_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The library: every layer of src/ except the app.
+file(GLOB SPHLUB_CORE_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/kernels/*.cpp src/neighbor/*.cpp src/boundary/*.cpp src/effects/*.cpp
+  src/integrators/*.cpp src/observables/*.cpp src/io/*.cpp src/sim/*.cpp)
+# The example scenes (data/scenes/*.toml) are compiled in; regenerated when any changes.
+file(GLOB SPHLUB_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/*.toml)
+set(SPHLUB_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_scenes.cpp)
+add_custom_command(OUTPUT ${SPHLUB_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DSPHLUB_SCENE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/scenes
+          -DSPHLUB_SCENE_OUT=${SPHLUB_EMBEDDED} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
+  DEPENDS ${SPHLUB_SCENES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
+  COMMENT "Embedding example scenes")
+add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED})
+add_library(sphlub::core ALIAS sphlub_core)
+target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
+  PRIVATE sphlub_warnings sphlub_sanitizers)
+target_compile_definitions(sphlub_core PUBLIC SPHLUB_VERSION="${PROJECT_VERSION}")
+
+# Slow, obviously-correct oracles.
+file(GLOB SPHLUB_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
+add_library(sphlub_reference STATIC ${SPHLUB_REFERENCE_SOURCES})
+target_include_directories(sphlub_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sphlub_reference PUBLIC sphlub::core PRIVATE sphlub_warnings sphlub_sanitizers)
+
+# Validation cases (used by `sphlub validate` and the tests).
+file(GLOB SPHLUB_VALIDATION_SOURCES CONFIGURE_DEPENDS validation/*.cpp)
+add_library(sphlub_validation STATIC ${SPHLUB_VALIDATION_SOURCES})
+target_include_directories(sphlub_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sphlub_validation PUBLIC sphlub::core sphlub_reference
+  PRIVATE sphlub_warnings sphlub_sanitizers)
+
+# The command-line app.
+file(GLOB SPHLUB_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(sphlub ${SPHLUB_APP_SOURCES})
+target_link_libraries(sphlub PRIVATE sphlub::core sphlub_validation CLI11::CLI11
+  sphlub_warnings sphlub_sanitizers)
+
+if(SPHLUB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPHLUB_BUILD_BENCH)
+  find_package(benchmark)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "sphlub: Google Benchmark not found, bench/ skipped")
+  endif()
+endif()

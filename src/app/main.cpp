@@ -1,0 +1,116 @@
+// sphlub command-line interface: run, describe, forces, validate.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "sim/report.hpp"
+#include "sim/simulation.hpp"
+#include "validation/validation.hpp"
+
+using namespace sphlub;
+
+namespace {
+
+int cmd_run(const std::string& scene_path, const std::string& out_dir,
+            const std::vector<std::string>& sets) {
+  Scene sc = load_scene(scene_path, sets);
+  Simulation sim(sc);
+  std::cerr << describe_text(sim);
+  std::cerr << fmt::format("running {} steps ({} spheres) -> {}\n", sim.derived().steps,
+                           sim.derived().n, out_dir);
+  RunResult res = sim.run(sc.output.progress ? &std::cerr : nullptr);
+  write_run_outputs(out_dir, sim, res);
+  std::cout << fmt::format(
+      "eta_r = {:.4f} +- {:.4f}  (gdot_eff = {:.5g}, nominal {:.5g}; gdot* = {:.4g}; phi = {:.4f}; "
+      "N = {}; {} steps in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
+      res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
+      sim.derived().phi, sim.derived().n, res.steps, res.wall_seconds, res.min_gap,
+      res.momentum_residual);
+  std::cout << "outputs: " << out_dir << "/summary.json, timeseries.csv, gap_samples.csv, *.svg\n";
+  return 0;
+}
+
+int cmd_describe(const std::string& scene_path, const std::vector<std::string>& sets) {
+  Scene sc = load_scene(scene_path, sets);
+  Simulation sim(sc);
+  std::cout << describe_text(sim);
+  return 0;
+}
+
+int cmd_forces(const std::string& scene_path, const std::string& json,
+               const std::vector<std::string>& sets) {
+  Scene sc = load_scene(scene_path, sets);
+  Simulation sim(sc);
+  std::cout << forces_text(sim);
+  if (!json.empty()) {
+    std::ofstream out(json);
+    if (!out) throw InputError(json, "--json", "cannot open the output file for writing");
+    out << forces_json(sim);
+    if (!out) throw InputError(json, "--json", "error while writing");
+    std::cout << "wrote " << json << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sphlub: rheology of noncolloidal suspensions (lubrication dynamics; SPH later)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("sphlub ") + SPHLUB_VERSION);
+
+  std::string scene, out_dir = "sphlub_out", json;
+  std::vector<std::string> sets;
+  auto* run = app.add_subcommand("run", "run a scene (default: the embedded default scene)");
+  run->add_option("scene", scene, "scene TOML file or embedded scene name");
+  run->add_option("--out", out_dir, "output folder")->capture_default_str();
+  run->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
+
+  auto* desc = app.add_subcommand("describe", "print the resolved scene");
+  desc->add_option("scene", scene, "scene TOML file or embedded scene name");
+  desc->add_option("--set", sets, "override a scene key");
+
+  auto* forces = app.add_subcommand("forces", "evaluate the effects on the initial state");
+  forces->add_option("scene", scene, "scene TOML file or embedded scene name")->required();
+  forces->add_option("--json", json, "write per-sphere forces and torques to this JSON file");
+  forces->add_option("--set", sets, "override a scene key");
+
+  std::vector<std::string> cases;
+  bool quick = false;
+  auto* val = app.add_subcommand("validate", "run validation cases and print a table");
+  val->add_option("cases", cases, "case names (default: all)");
+  val->add_flag("--quick", quick, "quick variants (as in the test suite)");
+  val->add_option("--json", json, "write the results as JSON");
+  val->add_option("--out", out_dir, "folder for the case reports and plots");
+
+  auto* scenes = app.add_subcommand("scenes", "list the embedded example scenes");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*run) return cmd_run(scene, out_dir, sets);
+    if (*desc) return cmd_describe(scene, sets);
+    if (*forces) return cmd_forces(scene, json, sets);
+    if (*val) return run_validation_cli(cases, quick, json, val->count("--out") ? out_dir : "");
+    if (*scenes) {
+      for (const std::string& n : embedded_scene_names()) std::cout << n << "\n";
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::cerr << "sphlub: error: " << e.what() << "\n";
+    return 2;
+  } catch (const SimulationError& e) {
+    std::cerr << "sphlub: simulation failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "sphlub: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,37 @@
+// Orthorhombic simulation box [0, L_x) x [0, L_y) x [0, L_z), each direction periodic or bounded.
+// Lengths in units of the sphere radius a.
+#pragma once
+#include <array>
+#include <cmath>
+
+#include "core/types.hpp"
+
+namespace sphlub {
+
+struct Box {
+  Vec3 length{1.0, 1.0, 1.0};
+  std::array<bool, 3> periodic{true, true, true};
+
+  double volume() const { return length.prod(); }
+
+  // Minimum-image separation vector in the periodic directions.
+  Vec3 min_image(Vec3 d) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) d[k] -= length[k] * std::nearbyint(d[k] / length[k]);
+    }
+    return d;
+  }
+
+  // Wraps a position back into the primary cell in the periodic directions.
+  Vec3 wrap(Vec3 x) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) {
+        x[k] -= length[k] * std::floor(x[k] / length[k]);
+        if (x[k] >= length[k]) x[k] = 0.0;  // guard the round-off case x = L
+      }
+    }
+    return x;
+  }
+};
+
+}  // namespace sphlub

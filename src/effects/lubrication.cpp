@@ -1,0 +1,305 @@
+#include "effects/lubrication.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "core/constants.hpp"
+
+namespace sphlub {
+
+namespace {
+
+// ln(1/xi) clamped at zero: a log term never turns into anti-damping.
+double log_inv(double xi) { return std::max(0.0, -std::log(xi)); }
+
+// Jeffrey-Onishi shear (Y^A_11) coefficient of ln(1/xi), l = a_j / a_i.
+double shear_g(double l) { return (4.0 / 15.0) * l * (2.0 + l + 2.0 * l * l) / std::pow(1.0 + l, 3); }
+
+// Skew matrix S with S x = n x x.
+Mat3 cross_matrix(const Vec3& n) {
+  Mat3 s;
+  s << 0.0, -n.z(), n.y(), n.z(), 0.0, -n.x(), -n.y(), n.x(), 0.0;
+  return s;
+}
+
+}  // namespace
+
+Lubrication::Lubrication(const LubricationParams& p, const SolventRheology& rheology)
+    : rheology_(rheology), p_(p) {
+  if (p.model == "squeeze") {
+    model_ = Model::kSqueeze;
+  } else if (p.model == "squeeze+log") {
+    model_ = Model::kSqueezeLog;
+  } else {
+    model_ = Model::kBallMelrose;
+  }
+  correction_ = p.form == "correction";
+}
+
+PairCoefficients Lubrication::raw_pair(double h, double ai, double aj) const {
+  const double l = aj / ai;
+  const double xi = 2.0 * h / (ai + aj);
+  const double lp = 1.0 + l;
+  PairCoefficients c;
+  // squeeze: 6 pi eta a_i g1 / xi = 6 pi eta (a_i a_j / (a_i + a_j))^2 / h
+  c.sq = 6.0 * kPi * ai * (2.0 * l * l / (lp * lp * lp)) / xi;
+  if (model_ == Model::kSqueeze) return c;
+  const double L = log_inv(xi);
+  c.sq += 6.0 * kPi * ai * (l * (1.0 + 7.0 * l + l * l) / (5.0 * lp * lp * lp)) * L;
+  if (model_ == Model::kBallMelrose) {
+    c.sh = 6.0 * kPi * 0.5 * (ai * shear_g(l) + aj * shear_g(1.0 / l)) * L;
+    const double a_eff = 2.0 * ai * aj / (ai + aj);
+    c.pu = 8.0 * kPi * a_eff * a_eff * a_eff * (3.0 / 160.0) * L;
+  }
+  return c;
+}
+
+PairCoefficients Lubrication::raw_wall(double h, double a) const {
+  PairCoefficients c;
+  c.sq = 6.0 * kPi * a * (a / h);
+  if (model_ == Model::kSqueeze) return c;
+  const double L = std::max(0.0, std::log(a / h));
+  c.sq += 6.0 * kPi * a * 0.2 * L;
+  if (model_ == Model::kBallMelrose) c.sh = 6.0 * kPi * a * (8.0 / 15.0) * L;
+  return c;
+}
+
+PairCoefficients Lubrication::pair_coefficients(double h, double ai, double aj) const {
+  if (!(h < p_.h_cut)) return {};
+  const double hf = std::max(h, p_.h_min);
+  PairCoefficients c = raw_pair(hf, ai, aj);
+  if (correction_) {
+    c.sq = std::max(0.0, c.sq - raw_pair(p_.h_cut, ai, aj).sq);
+    const double ht = 0.25 * p_.h_cut;
+    if (hf < ht) {
+      const PairCoefficients t = raw_pair(ht, ai, aj);
+      c.sh = std::max(0.0, c.sh - t.sh);
+      c.pu = std::max(0.0, c.pu - t.pu);
+    } else {
+      c.sh = c.pu = 0.0;
+    }
+  }
+  return c;
+}
+
+PairCoefficients Lubrication::wall_coefficients(double h, double a) const {
+  if (!(h < p_.h_cut)) return {};
+  const double hf = std::max(h, p_.h_min);
+  PairCoefficients c = raw_wall(hf, a);
+  if (correction_) {
+    c.sq = std::max(0.0, c.sq - raw_wall(p_.h_cut, a).sq);
+    const double ht = 0.25 * p_.h_cut;
+    c.sh = hf < ht ? std::max(0.0, c.sh - raw_wall(ht, a).sh) : 0.0;
+  }
+  return c;
+}
+
+double Lubrication::gap_shear_rate(double h, double a_reduced, const Vec3& n,
+                                   const Vec3& v_rel) const {
+  const double hf = std::max(h, p_.h_min);
+  const double V = p_.gap_velocity == "normal" ? std::abs(n.dot(v_rel)) : v_rel.norm();
+  // maximum wall shear rate of the Newtonian squeeze flow, at r^2 = 2 a' h / 3 (physics.md 3.5)
+  return (9.0 / 8.0) * (V / hf) * std::sqrt(3.0 * a_reduced / (2.0 * hf));
+}
+
+double Lubrication::explicit_limit(double a, double m) const {
+  const double sq = raw_pair(p_.h_min, a, a).sq * rheology_.eta0();
+  return 2.0 * (0.5 * m) / sq;
+}
+
+bool Lubrication::contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p,
+                                   Contact& out) const {
+  const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+  const double r = d.norm();
+  const double ai = s.radius[p.i], aj = s.radius[p.j];
+  const double h = r - ai - aj;
+  if (!(h < p_.h_cut) || r == 0.0) return false;
+  out.i = p.i;
+  out.j = p.j;
+  out.d = d;
+  out.n = d / r;
+  out.h = h;
+  out.a_red = ai * aj / (ai + aj);
+  out.c = pair_coefficients(h, ai, aj);
+  return true;
+}
+
+double Lubrication::eta_factor(const Contact& k, const Vec3& v_rel) const {
+  if (rheology_.newtonian()) return rheology_.eta0();
+  return rheology_.eta0() * rheology_.viscosity_ratio(gap_shear_rate(k.h, k.a_red, k.n, v_rel));
+}
+
+double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
+                                     bool wall) const {
+  Contact k;
+  if (wall) {
+    const int side = p.j;
+    k.h = geo.wall_gap(s.x[p.i], s.radius[p.i], side);
+    if (!(k.h < p_.h_cut)) return 0.0;
+    k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
+    k.a_red = s.radius[p.i];
+    k.c = wall_coefficients(k.h, s.radius[p.i]);
+    return eta_factor(k, s.v[p.i] - geo.walls.velocity(side)) * k.c.sq;
+  }
+  if (!contact_geometry(geo, s, p, k)) return 0.0;
+  return eta_factor(k, s.v[p.i] - s.v[p.j]) * k.c.sq;
+}
+
+void Lubrication::prepare(const Geometry& geo, const Spheres& s,
+                          const std::vector<IndexPair>& pairs) {
+  cache_.clear();
+  wall_cache_.clear();
+  Contact k;
+  for (const IndexPair& p : pairs) {
+    if (contact_geometry(geo, s, p, k)) cache_.push_back(k);
+  }
+  if (!(geo.walls.enabled && p_.walls)) return;
+  const double lz = geo.box.length.z();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const double h = geo.wall_gap(s.x[i], s.radius[i], side);
+      if (!(h < p_.h_cut)) continue;
+      k.i = static_cast<std::int32_t>(i);
+      k.j = side;
+      k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
+      k.d = Vec3(0.0, 0.0, side == 0 ? s.x[i].z() : s.x[i].z() - lz);
+      k.h = h;
+      k.a_red = s.radius[i];
+      k.c = wall_coefficients(h, s.radius[i]);
+      wall_cache_.push_back(k);
+    }
+  }
+}
+
+void Lubrication::compute(const Geometry& geo, const Spheres& s,
+                          const std::vector<IndexPair>& pairs, ForceComponent& out) const {
+  const bool rot = model_ == Model::kBallMelrose;
+  Contact k;
+  for (const IndexPair& p : pairs) {
+    if (!contact_geometry(geo, s, p, k)) continue;
+    const int i = k.i, j = k.j;
+    const Vec3 v_ij = s.v[i] - s.v[j];
+    const double eta = eta_factor(k, v_ij);
+    // relative surface velocity at the point of closest approach
+    const Vec3 u = rot ? Vec3(v_ij + s.radius[i] * k.n.cross(s.omega[i]) +
+                              s.radius[j] * k.n.cross(s.omega[j]))
+                       : v_ij;
+    const Vec3 un = k.n.dot(u) * k.n;
+    const Vec3 f = -eta * (k.c.sq * un + k.c.sh * (u - un));
+    out.force[i] += f;
+    out.force[j] -= f;
+    if (rot) {
+      // torques from the force at the contact point, then the pump (relative spin) term
+      const Vec3 w = s.omega[i] - s.omega[j];
+      const Vec3 wt = eta * k.c.pu * (w - k.n.dot(w) * k.n);
+      out.torque[i] += -s.radius[i] * k.n.cross(f) - wt;
+      out.torque[j] += -s.radius[j] * k.n.cross(f) + wt;
+    }
+    out.virial += k.d * f.transpose();
+    ++out.pair_count;
+  }
+  if (!(geo.walls.enabled && p_.walls)) return;
+  const double lz = geo.box.length.z();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const double h = geo.wall_gap(s.x[i], s.radius[i], side);
+      if (!(h < p_.h_cut)) continue;
+      k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
+      k.h = h;
+      k.a_red = s.radius[i];
+      k.c = wall_coefficients(h, s.radius[i]);
+      const Vec3 u = s.v[i] - geo.walls.velocity(side);
+      const double eta = eta_factor(k, u);
+      const Vec3 un = k.n.dot(u) * k.n;
+      const Vec3 f = -eta * (k.c.sq * un + k.c.sh * (u - un));
+      out.force[i] += f;
+      out.wall_force[side] -= f;
+      const double dz = side == 0 ? s.x[i].z() : s.x[i].z() - lz;
+      out.virial += Vec3(0.0, 0.0, dz) * f.transpose();
+      ++out.wall_count;
+    }
+  }
+}
+
+void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double dt_total,
+                        ForceComponent& out) const {
+  const bool rot = model_ == Model::kBallMelrose;
+  const double inv_total = 1.0 / dt_total;
+  for (const Contact& k : cache_) {
+    const int i = k.i, j = k.j;
+    const double mi = s.mass[i], mj = s.mass[j];
+    const Vec3 v_ij = s.v[i] - s.v[j];
+    const double eta = eta_factor(k, v_ij);  // pre-update velocity (Decision 5)
+    if (!rot) {
+      // closed-form backward Euler of the pair's relative velocity (Bian & Ellero 2014;
+      // JNNFM 233, 37 (2016) Eq. 14): normal component divided by 1 + dt a_sq / m_r
+      const double m_red = mi * mj / (mi + mj);
+      const double vn = k.n.dot(v_ij);
+      const double A = dt_sub * eta * k.c.sq / m_red;
+      const double B = dt_sub * eta * k.c.sh / m_red;
+      const Vec3 vt = v_ij - vn * k.n;
+      const Vec3 dv = (vn / (1.0 + A) - vn) * k.n + (1.0 / (1.0 + B) - 1.0) * vt;
+      const Vec3 J = m_red * dv;  // impulse on i; -J on j: pair momentum conserved
+      s.v[i] += J / mi;
+      s.v[j] -= J / mj;
+      out.force[i] += J * inv_total;
+      out.force[j] -= J * inv_total;
+      out.virial += k.d * (J * inv_total).transpose();
+      continue;
+    }
+    // Ball-Melrose with spin: the pair's generalised force is -R U, U = (v_i, w_i, v_j, w_j),
+    // R = eta (C^T A C + P^T a_pu P) symmetric positive semi-definite; backward Euler
+    // (M + dt R) U' = M U is solved exactly (12 x 12 Cholesky), so the pair's kinetic energy
+    // cannot grow and its linear momentum is conserved.
+    using Mat12 = Eigen::Matrix<double, 12, 12>;
+    using Vec12 = Eigen::Matrix<double, 12, 1>;
+    using Mat3x12 = Eigen::Matrix<double, 3, 12>;
+    const Mat3 S = cross_matrix(k.n);
+    const Mat3 nn = k.n * k.n.transpose();
+    const Mat3 proj = Mat3::Identity() - nn;
+    Mat3x12 C;
+    C << Mat3::Identity(), s.radius[i] * S, -Mat3::Identity(), s.radius[j] * S;
+    Mat3x12 P;
+    P << Mat3::Zero(), proj, Mat3::Zero(), -proj;
+    const Mat3 A = k.c.sq * nn + k.c.sh * proj;
+    Mat12 R = eta * (C.transpose() * A * C + k.c.pu * P.transpose() * P);
+    Vec12 mdiag;
+    mdiag << Vec3::Constant(mi), Vec3::Constant(s.inertia[i]), Vec3::Constant(mj),
+        Vec3::Constant(s.inertia[j]);
+    Vec12 U;
+    U << s.v[i], s.omega[i], s.v[j], s.omega[j];
+    Mat12 K = dt_sub * R;
+    K.diagonal() += mdiag;
+    const Vec12 U_new = K.llt().solve(mdiag.cwiseProduct(U));
+    const Vec3 Ji = mi * (U_new.segment<3>(0) - s.v[i]);
+    const Vec3 Li = s.inertia[i] * (U_new.segment<3>(3) - s.omega[i]);
+    const Vec3 Lj = s.inertia[j] * (U_new.segment<3>(9) - s.omega[j]);
+    s.v[i] = U_new.segment<3>(0);
+    s.omega[i] = U_new.segment<3>(3);
+    s.v[j] -= Ji / mj;  // exact momentum balance (equal to U_new.segment<3>(6) up to round-off)
+    s.omega[j] = U_new.segment<3>(9);
+    out.force[i] += Ji * inv_total;
+    out.force[j] -= Ji * inv_total;
+    out.torque[i] += Li * inv_total;
+    out.torque[j] += Lj * inv_total;
+    out.virial += k.d * (Ji * inv_total).transpose();
+  }
+  for (const Contact& k : wall_cache_) {
+    const int i = k.i;
+    const Vec3 u = s.v[i] - geo.walls.velocity(k.j);
+    const double eta = eta_factor(k, u);
+    const double mi = s.mass[i];
+    const double un = k.n.dot(u);
+    const double A = dt_sub * eta * k.c.sq / mi;
+    const double B = dt_sub * eta * k.c.sh / mi;
+    const Vec3 ut = u - un * k.n;
+    const Vec3 J = mi * ((un / (1.0 + A) - un) * k.n + (1.0 / (1.0 + B) - 1.0) * ut);
+    s.v[i] += J / mi;
+    out.force[i] += J * inv_total;
+    out.wall_force[k.j] -= J * inv_total;
+    out.virial += k.d * (J * inv_total).transpose();
+  }
+}
+
+}  // namespace sphlub

@@ -1,0 +1,99 @@
+// Time integrators for the spheres.
+//
+// "splitting" (physics.md 2.6 and 3.4; Bian & Ellero, CPC 185, 53 (2014)): per sub-step h
+//   1. explicit kick by the conservative effects (repulsion): v += h F(x)/m;
+//   2. every implicit (velocity-dependent) effect: pairwise backward-Euler sweeps over its pairs,
+//      N_sweep sweeps of h/N_sweep, N_sweep adapted by halving/doubling until the relative L2
+//      change of the sphere velocities is below sweep_tol (JNNFM 233, 37 (2016) Eq. 16);
+//   3. drift x += h v, forces at the new positions.
+//   The kick comes before the sweeps (as the SPH kick in the group's MCF code) so that a pair
+//   pushed by a force relaxes to the overdamped velocity F/zeta whatever h m_r/zeta is. The
+//   step dt is split into n_sub sub-steps where the stiff repulsion needs it:
+//   h^2 k/(m_r + h zeta) <= substep_safety^2 for every repelling pair (k = |dF/ds|, zeta the
+//   lubrication normal resistance); the lubrication itself never limits h.
+// "explicit": every force (lubrication included) evaluated at the start of the step, then
+// v += dt F/m, w += dt T/I, x += dt v (symplectic Euler); kept for comparison: it is unstable
+// beyond the lubrication's explicit limit 2 m_r / a_sq(h_min).
+// Time in eta0 a^2 / F0.
+#pragma once
+#include <string>
+
+#include "boundary/geometry.hpp"
+#include "core/params.hpp"
+#include "core/spheres.hpp"
+#include "integrators/force_field.hpp"
+#include "neighbor/verlet_list.hpp"
+
+namespace sphlub {
+
+struct IntegratorParams {
+  std::string type = "splitting";
+  double dt = 0.0;
+  double strain_per_step = 2e-4;
+  double sweep_tol = 1e-2;
+  long max_sweeps = 256;
+  double substep_safety = 0.5;
+  long max_substeps = 4096;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("type", type, {"splitting", "explicit"}, "time integrator");
+    v.number("dt", dt, "eta0 a^2/F0", "time step; 0 = auto (strain_per_step / gdot)",
+             Range::non_negative());
+    v.number("strain_per_step", strain_per_step, "1", "applied strain per step when dt = 0",
+             Range{0.0, 0.1, true, false});
+    v.number("sweep_tol", sweep_tol, "1", "relative L2 velocity change accepted by the sweeps",
+             Range{0.0, 1.0, true, false});
+    v.integer("max_sweeps", max_sweeps, "1", "most implicit sweeps per step", Range{1, 1 << 20});
+    v.number("substep_safety", substep_safety, "1",
+             "repulsion sub-step as a fraction of sqrt(m_r/k)", Range{0.0, 2.0, true, false});
+    v.integer("max_substeps", max_substeps, "1", "most repulsion sub-steps per step",
+              Range{1, 1 << 24});
+  }
+};
+
+struct StepStats {
+  long sweeps = 0;          // implicit sweeps used this step
+  long substeps = 1;        // repulsion sub-steps this step
+  double sweep_error = 0.0; // last relative velocity change estimate
+  bool substeps_capped = false;
+  // Largest relative change of the total kinetic energy over one implicit update (should be
+  // <= 0: each pair update contracts relative velocities and conserves momentum).
+  double implicit_energy_gain = -1.0;
+};
+
+class Integrator {
+ public:
+  explicit Integrator(const IntegratorParams& p) : p_(p) {}
+  const IntegratorParams& params() const { return p_; }
+
+  // Evaluates every effect on the current state into ff.components (used at start and by the
+  // explicit scheme).
+  static void evaluate_all(const Geometry& geo, const Spheres& s, ForceField& ff,
+                           const std::vector<IndexPair>& pairs);
+
+  // Advances one step of dt. nl is updated (and rebuilt if needed) after the positions move.
+  StepStats step(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl, double dt);
+
+ private:
+  StepStats step_splitting(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
+                           double dt);
+  StepStats step_explicit(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
+                          double dt);
+  double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
+                       const std::vector<IndexPair>& pairs) const;
+  void implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h, double weight,
+                       std::vector<ForceComponent>& mean, StepStats& st);
+  long run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, double dt, long n,
+                  const std::vector<Vec3>& v0, const std::vector<Vec3>& w0);
+
+  IntegratorParams p_;
+  long n_sweep_ = 1;
+  bool have_conservative_forces_ = false;
+  std::vector<ForceComponent> cons_now_;  // conservative forces at the current positions
+  std::vector<Vec3> v0_, w0_, v1_, w1_;
+  std::vector<ForceComponent> scratch_, best_;
+  const std::vector<IndexPair>* pairs_ = nullptr;
+};
+
+}  // namespace sphlub

@@ -1,0 +1,348 @@
+#include "io/scene.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/effect_registry.hpp"
+#include "io/packing.hpp"
+#include "io/sphere_files.hpp"
+#include "io/toml_reader.hpp"
+
+namespace sphlub {
+
+const std::vector<std::pair<std::string, std::string>>& embedded_scene_list();  // generated
+
+const char* const kDefaultSceneName = "ld_default";
+
+std::vector<std::string> embedded_scene_names() {
+  std::vector<std::string> names;
+  for (const auto& [n, t] : embedded_scene_list()) names.push_back(n);
+  return names;
+}
+
+std::string embedded_scene(const std::string& name) {
+  for (const auto& [n, t] : embedded_scene_list())
+    if (n == name) return t;
+  return "";
+}
+
+Geometry Scene::geometry() const {
+  Geometry g;
+  g.box.length = box.length;
+  g.box.periodic = box.periodic;
+  g.walls.enabled = walls.enabled;
+  if (walls.enabled) {
+    const double gdot = shear_rate_from_star(walls.gdot_star, solvent.eta0);
+    g.walls.speed = 0.5 * gdot * box.length.z();
+  }
+  return g;
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string part;
+  while (std::getline(ss, part, sep)) out.push_back(part);
+  return out;
+}
+
+// Applies one "key=value" override to the parsed document; returns the canonical key.
+std::string apply_override(toml::table& root, const std::string& ov) {
+  const auto eq = ov.find('=');
+  if (eq == std::string::npos) {
+    throw InputError("--set", ov, "expected key=value (e.g. walls.gdot_star=100)");
+  }
+  const std::string key = trim(ov.substr(0, eq));
+  const std::string value = trim(ov.substr(eq + 1));
+  std::vector<std::string> seg = split(key, '.');
+  if (seg.size() < 2) {
+    throw InputError("--set", key, "expected section.key (e.g. run.strain, lubrication.model)");
+  }
+  for (const std::string& s : seg)
+    if (s.empty()) throw InputError("--set", key, "empty key segment");
+  // the value as TOML (number, bool, string, array); bare words become strings
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  toml::node& node = *parsed.get("v");
+
+  toml::table* target = nullptr;
+  std::string canonical = key;
+  std::size_t first = 0;
+  const bool by_effect_type = find_effect(seg[0]) != nullptr;
+  if (seg[0] == "effects" || by_effect_type) {
+    toml::array* arr = root["effects"].as_array();
+    if (!arr) throw InputError("--set", key, "the scene has no [[effects]]");
+    const std::string sel = by_effect_type ? seg[0] : seg[1];
+    first = by_effect_type ? 1 : 2;
+    if (seg.size() <= first) throw InputError("--set", key, "missing the parameter name");
+    std::string present;
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      toml::table* t = arr->get(k)->as_table();
+      if (!t) continue;
+      const std::string type = t->get("type") ? t->get("type")->value_or(std::string()) : "";
+      present += (present.empty() ? "" : ", ") + type;
+      if (sel == type || sel == std::to_string(k)) {
+        target = t;
+        canonical = "effects[" + std::to_string(k) + "]";
+      }
+    }
+    if (!target) {
+      throw InputError("--set", key,
+                       fmt::format("no effect \"{}\" in the scene; effects present: {}", sel, present));
+    }
+  } else {
+    target = &root;
+    canonical.clear();
+  }
+  for (std::size_t k = first; k + 1 < seg.size(); ++k) {
+    toml::node* child = target->get(seg[k]);
+    if (!child) {
+      target->insert(seg[k], toml::table{});
+      child = target->get(seg[k]);
+    }
+    if (!child->as_table()) throw InputError("--set", key, "'" + seg[k] + "' is not a table");
+    target = child->as_table();
+    canonical += (canonical.empty() ? "" : ".") + seg[k];
+  }
+  target->insert_or_assign(seg.back(), std::move(node));
+  canonical += (canonical.empty() ? "" : ".") + seg.back();
+  return canonical;
+}
+
+const toml::table* sub_table(const toml::table& root, const char* key, const std::string& file) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  if (!n->as_table()) {
+    throw InputError(file, key, fmt::format("expected a table [{}], got {}", key, toml_type_name(*n)));
+  }
+  return n->as_table();
+}
+
+Scene read_scene(const toml::table& root, const std::string& file) {
+  Scene sc;
+  static const std::set<std::string> top = {"title",  "box",        "walls",    "spheres", "solvent",
+                                            "effects", "integrator", "neighbor", "run",     "output"};
+  for (const auto& [k, v] : root) {
+    if (!top.count(std::string(k.str()))) {
+      throw InputError(file, std::string(k.str()),
+                       "unknown section; allowed: box, walls, spheres, solvent, effects, "
+                       "integrator, neighbor, run, output, title");
+    }
+  }
+  if (const toml::node* t = root.get("title")) {
+    if (!t->as_string()) throw InputError(file, "title", "expected a string");
+    sc.title = t->as_string()->get();
+  }
+  read_params(sub_table(root, "box", file), file, "box.", sc.box);
+  read_params(sub_table(root, "walls", file), file, "walls.", sc.walls);
+  read_params(sub_table(root, "spheres", file), file, "spheres.", sc.spheres);
+  read_params(sub_table(root, "solvent", file), file, "solvent.", sc.solvent);
+  read_params(sub_table(root, "integrator", file), file, "integrator.", sc.integrator);
+  read_params(sub_table(root, "neighbor", file), file, "neighbor.", sc.neighbor);
+  read_params(sub_table(root, "run", file), file, "run.", sc.run);
+  read_params(sub_table(root, "output", file), file, "output.", sc.output);
+
+  const SolventRheology rheology(sc.solvent);
+  if (const toml::node* e = root.get("effects")) {
+    const toml::array* arr = e->as_array();
+    if (!arr) throw InputError(file, "effects", "expected an array of tables [[effects]]");
+    std::set<std::string> seen;
+    for (std::size_t k = 0; k < arr->size(); ++k) {
+      const std::string prefix = "effects[" + std::to_string(k) + "].";
+      const toml::table* t = arr->get(k)->as_table();
+      if (!t) throw InputError(file, "effects[" + std::to_string(k) + "]", "expected a table");
+      std::string allowed;
+      for (const EffectEntry& en : effect_registry()) allowed += std::string(allowed.empty() ? "" : ", ") + "\"" + en.type + "\"";
+      const toml::node* type = t->get("type");
+      if (!type || !type->as_string()) {
+        throw InputError(file, prefix + "type", "every effect needs type = one of " + allowed);
+      }
+      const std::string name = type->as_string()->get();
+      const EffectEntry* entry = find_effect(name);
+      if (!entry) throw InputError(file, prefix + "type", "unknown effect \"" + name + "\"; allowed " + allowed);
+      if (!seen.insert(name).second) throw InputError(file, prefix + "type", "effect \"" + name + "\" listed twice");
+      TomlReader reader(t, file, prefix);
+      reader.skip("type");
+      sc.effects.push_back(entry->make(reader, rheology));
+      reader.finish();
+    }
+  }
+
+  // consistency between sections
+  const auto& per = sc.box.periodic;
+  if (sc.walls.enabled && per[2]) {
+    throw InputError(file, "box.periodic",
+                     "walls need z bounded: set box.periodic = [true, true, false] (walls with a "
+                     "fully periodic box are not allowed)");
+  }
+  if (!per[0] || !per[1]) {
+    throw InputError(file, "box.periodic", "x and y must be periodic: allowed [true, true, true] "
+                                           "or [true, true, false] with walls");
+  }
+  if (!sc.walls.enabled && !per[2]) {
+    throw InputError(file, "box.periodic", "a bounded z needs walls: set walls.enabled = true or "
+                                           "make z periodic");
+  }
+  if (sc.spheres.source == "packing" && sc.spheres.velocities == "file") {
+    throw InputError(file, "spheres.velocities", "\"file\" needs source = \"csv\" or \"lammps\"");
+  }
+  if (sc.spheres.source != "packing" && sc.spheres.file.empty()) {
+    throw InputError(file, "spheres.file", "source = \"" + sc.spheres.source + "\" needs a file");
+  }
+  if (sc.walls.enabled && sc.walls.gdot_star == 0.0 && sc.run.steps == 0) {
+    throw InputError(file, "run.steps", "without shear (walls.gdot_star = 0) give run.steps");
+  }
+  if (!sc.walls.enabled && sc.run.steps == 0) {
+    throw InputError(file, "run.steps", "without walls there is no applied strain: give run.steps");
+  }
+  if (sc.integrator.dt == 0.0 && !(sc.walls.enabled && sc.walls.gdot_star > 0.0)) {
+    throw InputError(file, "integrator.dt", "without shear the time step cannot be derived: give dt > 0");
+  }
+  return sc;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name, const std::string& directory,
+                  const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(name, "",
+                     fmt::format("TOML syntax error at line {}, column {}: {}", e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  std::set<std::string> set_keys;
+  for (const std::string& ov : overrides) set_keys.insert(apply_override(root, ov));
+  Scene sc;
+  try {
+    sc = read_scene(root, name);
+  } catch (const InputError& e) {
+    if (set_keys.count(e.key())) throw InputError("--set", e.key(), e.detail());
+    throw;
+  }
+  sc.name = name;
+  sc.directory = directory;
+  std::ostringstream os;
+  os << root;
+  sc.source_text = os.str();
+  return sc;
+}
+
+Scene load_scene(const std::string& spec, const std::vector<std::string>& overrides) {
+  const std::string name = spec.empty() ? kDefaultSceneName : spec;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!spec.empty() && fs::exists(spec, ec)) {
+    std::ifstream in(spec);
+    if (!in) throw InputError(spec, "", "cannot read the scene file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) throw InputError(spec, "", "error while reading the scene file");
+    return parse_scene(ss.str(), spec, fs::path(spec).parent_path().string(), overrides);
+  }
+  const std::string text = embedded_scene(name);
+  if (text.empty()) {
+    std::string names;
+    for (const std::string& n : embedded_scene_names()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(spec, "", "no such scene file, and not an embedded scene (embedded: " + names + ")");
+  }
+  return parse_scene(text, name, "", overrides);
+}
+
+Spheres build_spheres(const Scene& sc) {
+  const std::string& file = sc.name;
+  const Geometry geo = sc.geometry();
+  Spheres s;
+  const auto& sp = sc.spheres;
+  std::vector<Vec3> vel, omg;
+  if (sp.source == "packing") {
+    const long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
+    if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
+    PackingResult pk;
+    try {
+      pk = generate_packing(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius, sp.min_gap,
+                            static_cast<std::uint64_t>(sp.seed));
+    } catch (const PackingError& e) {
+      throw InputError(file, sp.n > 0 ? "spheres.n" : "spheres.phi", e.what());
+    }
+    for (const Vec3& x : pk.x) s.add(x, sp.radius, sp.density);
+  } else {
+    const std::string path = sc.directory.empty() || std::filesystem::path(sp.file).is_absolute()
+                                 ? sp.file
+                                 : (std::filesystem::path(sc.directory) / sp.file).string();
+    const LoadedSpheres ld = sp.source == "csv" ? read_sphere_csv(path) : read_lammps_data(path);
+    if (ld.x.empty()) throw InputError(path, "", "the file holds no sphere");
+    for (std::size_t i = 0; i < ld.x.size(); ++i) {
+      Vec3 x = ld.x[i];
+      if (ld.has_box) x -= ld.box_lo;  // LAMMPS boxes may start anywhere; ours start at 0
+      s.add(geo.box.wrap(x), ld.radius[i], sp.density);
+    }
+    if (ld.has_box) {
+      const Vec3 len = ld.box_hi - ld.box_lo;
+      if ((len - geo.box.length).cwiseAbs().maxCoeff() > 1e-9 * len.maxCoeff()) {
+        throw InputError(path, "box",
+                         fmt::format("the file's box [{:.6g} {:.6g} {:.6g}] differs from the scene's "
+                                     "box.length [{:.6g} {:.6g} {:.6g}]",
+                                     len.x(), len.y(), len.z(), geo.box.length.x(),
+                                     geo.box.length.y(), geo.box.length.z()));
+      }
+    }
+    vel = ld.v;
+    omg = ld.omega;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (geo.walls.enabled && (geo.wall_gap(s.x[i], s.radius[i], 0) < 0.0 ||
+                                geo.wall_gap(s.x[i], s.radius[i], 1) < 0.0)) {
+        throw InputError(path, fmt::format("sphere {}", i + 1),
+                         fmt::format("overlaps a wall (z = {:.6g}, radius {:.6g}, walls at 0 and {:.6g})",
+                                     s.x[i].z(), s.radius[i], geo.box.length.z()));
+      }
+    }
+    const auto overlaps = find_overlaps(geo.box, s.x, s.radius, 0.0);
+    if (!overlaps.empty()) {
+      const auto& [p, gap] = overlaps.front();
+      throw InputError(path, fmt::format("spheres {} and {}", p.i + 1, p.j + 1),
+                       fmt::format("overlap (surface gap {:.6g} a; {} overlapping pairs in all): "
+                                   "spheres must not overlap",
+                                   gap, overlaps.size()));
+    }
+  }
+  // initial velocities
+  const double gdot = geo.nominal_shear_rate();
+  std::mt19937_64 rng(static_cast<std::uint64_t>(sp.seed) ^ 0x9e3779b97f4a7c15ULL);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (sp.velocities == "affine") {
+      s.v[i] = Vec3(gdot * (s.x[i].z() - 0.5 * geo.box.length.z()), 0.0, 0.0);
+      s.omega[i] = Vec3(0.0, 0.5 * gdot, 0.0);  // half the vorticity of v_x = gdot z
+    } else if (sp.velocities == "random") {
+      s.v[i] = sp.velocity_scale * Vec3(normal(rng), normal(rng), normal(rng));
+      s.omega[i] = sp.velocity_scale * Vec3(normal(rng), normal(rng), normal(rng)) / s.radius[i];
+    } else if (sp.velocities == "file") {
+      s.v[i] = vel[i];
+      s.omega[i] = omg[i];
+    }
+  }
+  return s;
+}
+
+}  // namespace sphlub

@@ -1,0 +1,73 @@
+#include "observables/rheometry.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "observables/statistics.hpp"
+
+namespace sphlub {
+
+double wall_shear_stress(const Geometry& geo, const ForceComponent& c) {
+  const double area = geo.box.length.x() * geo.box.length.y();
+  return (c.wall_force[0].x() - c.wall_force[1].x()) / (2.0 * area);
+}
+
+double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin) {
+  const double lz = geo.box.length.z();
+  std::vector<double> z, vx;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double zi = s.x[i].z();
+    if (zi > bulk_margin * lz && zi < (1.0 - bulk_margin) * lz) {
+      z.push_back(zi);
+      vx.push_back(s.v[i].x());
+    }
+  }
+  if (z.size() < 3) return std::numeric_limits<double>::quiet_NaN();
+  return fit_line(z, vx).slope;
+}
+
+void collect_gap_samples(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
+                         const Lubrication& lub, std::size_t max_total,
+                         std::vector<GapSample>& out) {
+  const double h_cut = lub.params().h_cut;
+  for (const IndexPair& p : pairs) {
+    if (out.size() >= max_total) return;
+    const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+    const double r = d.norm();
+    const double ai = s.radius[p.i], aj = s.radius[p.j];
+    const double h = r - ai - aj;
+    if (!(h < h_cut)) continue;
+    const Vec3 n = d / r;
+    const Vec3 v = s.v[p.i] - s.v[p.j];
+    out.push_back({h, std::abs(n.dot(v)), lub.gap_shear_rate(h, ai * aj / (ai + aj), n, v)});
+  }
+}
+
+double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) {
+  double g = std::numeric_limits<double>::infinity();
+  for (const IndexPair& p : pairs) {
+    g = std::min(g, geo.box.min_image(s.x[p.i] - s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j]);
+  }
+  if (geo.walls.enabled) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      g = std::min({g, geo.wall_gap(s.x[i], s.radius[i], 0), geo.wall_gap(s.x[i], s.radius[i], 1)});
+    }
+  }
+  return g;
+}
+
+Vec3 total_momentum(const Spheres& s) {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.v[i];
+  return p;
+}
+
+double kinetic_energy(const Spheres& s) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    e += 0.5 * s.mass[i] * s.v[i].squaredNorm() + 0.5 * s.inertia[i] * s.omega[i].squaredNorm();
+  }
+  return e;
+}
+
+}  // namespace sphlub

@@ -1,0 +1,292 @@
+#include "sim/report.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/json.hpp"
+#include "io/svg_plot.hpp"
+
+namespace sphlub {
+
+namespace {
+
+std::vector<std::pair<std::string, std::vector<ParamInfo>>> sections(const Simulation& sim) {
+  const Scene& sc = sim.scene();
+  std::vector<std::pair<std::string, std::vector<ParamInfo>>> out;
+  out.push_back({"box", describe_params(sc.box)});
+  out.push_back({"walls", describe_params(sc.walls)});
+  out.push_back({"spheres", describe_params(sc.spheres)});
+  out.push_back({"solvent", describe_params(sc.solvent)});
+  for (std::size_t k = 0; k < sc.effects.size(); ++k) {
+    out.push_back({"effects[" + std::to_string(k) + "] type = \"" + std::string(sc.effects[k]->type()) + "\"",
+                   sc.effects[k]->parameters()});
+  }
+  out.push_back({"integrator", describe_params(sc.integrator)});
+  out.push_back({"neighbor", describe_params(sc.neighbor)});
+  out.push_back({"run", describe_params(sc.run)});
+  out.push_back({"output", describe_params(sc.output)});
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> derived_rows(const Simulation& sim) {
+  const Derived& d = sim.derived();
+  const Scene& sc = sim.scene();
+  std::vector<std::pair<std::string, std::string>> r;
+  r.push_back({"N (spheres)", fmt::format("{}", d.n)});
+  r.push_back({"phi (volume fraction)", fmt::format("{:.6g}", d.phi)});
+  r.push_back({"gdot (nominal 2 V_w / L_z) [F0/(eta0 a^2)]", fmt::format("{:.6g}", d.gdot)});
+  r.push_back({"gdot* = 6 pi eta0 a^2 gdot / F0", fmt::format("{:.6g}", d.gdot_star)});
+  r.push_back({"V_w (wall speed) [a F0/(eta0 a^2)]", fmt::format("{:.6g}", d.wall_speed)});
+  r.push_back({"dt [eta0 a^2/F0]", fmt::format("{:.6g}", d.dt)});
+  r.push_back({"steps", fmt::format("{}", d.steps)});
+  r.push_back({"transient steps", fmt::format("{}", d.transient_steps)});
+  r.push_back({"Stokes number density a^2 gdot / eta0", fmt::format("{:.3g}", d.stokes)});
+  if (d.lubrication_explicit_limit > 0.0) {
+    r.push_back({"lubrication explicit limit 2 m_r/a_sq(h_min) [eta0 a^2/F0]",
+                 fmt::format("{:.4g} (dt is {:.3g} x this)", d.lubrication_explicit_limit,
+                             d.dt / d.lubrication_explicit_limit)});
+  }
+  if (sc.solvent.rheology != "newtonian") {
+    r.push_back({"gdot_c*/gdot*", fmt::format("{:.6g}", d.gdot_c_star / d.gdot_star)});
+  }
+  return r;
+}
+
+std::string fields_text(const Simulation& sim) {
+  std::string f = "x, v, radius, mass";
+  if (sim.force_field().uses_rotation() || true) f += ", omega, inertia";
+  for (const auto& e : sim.force_field().effects) f += ", force/torque/virial[" + std::string(e->type()) + "]";
+  if (!sim.force_field().effects.empty()) f += ", Verlet pair list";
+  return f;
+}
+
+std::string escape_csv(const std::string& s) { return s; }
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "", "cannot open the output file for writing");
+  out << text;
+  out.close();
+  if (!out) throw InputError(path, "", "error while writing the output file (disk full?)");
+}
+
+}  // namespace
+
+std::string describe_text(const Simulation& sim) {
+  const Scene& sc = sim.scene();
+  std::ostringstream o;
+  o << fmt::format("sphlub {} scene: {}{}\n", SPHLUB_VERSION, sc.name,
+                   sc.title.empty() ? "" : "  (" + sc.title + ")");
+  o << "units: length a (sphere radius), viscosity eta0, force F0 (repulsion scale); time "
+       "eta0 a^2/F0\n";
+  o << "mode: lubrication dynamics (spheres without an explicit fluid)\n";
+  if (sc.solvent.rheology == "power_law_cutoff") {
+    o << "note: thinning law eta = eta0 (gdot/gdot_c)^(-m) above gdot_c (physics.md Decision 1: the "
+         "seed prints +m, which would thicken)\n";
+  }
+  for (const auto& [name, params] : sections(sim)) {
+    o << "[" << name << "]\n";
+    for (const ParamInfo& p : params) {
+      o << fmt::format("  {:<18} = {:<22} default {:<14} [{}]  {}\n", p.key, p.value, p.fallback,
+                       p.dimension, p.doc);
+    }
+  }
+  o << "fields allocated: " << fields_text(sim) << "\n";
+  o << "cut-offs (surface gap, a):";
+  for (const auto& e : sim.force_field().effects) o << fmt::format(" {} {:.4g};", e->type(), e->gap_cutoff());
+  o << fmt::format(" neighbour list centre cut-off {:.4g} + skin {:.4g}\n", sim.neighbor_list().cutoff(),
+                   sim.neighbor_list().skin());
+  o << "derived:\n";
+  for (const auto& [k, v] : derived_rows(sim)) o << fmt::format("  {:<58} {}\n", k, v);
+  return o.str();
+}
+
+std::string describe_json(const Simulation& sim) {
+  std::string o = "{";
+  o += "\"scene\":" + json_string(sim.scene().name) + ",\"title\":" + json_string(sim.scene().title);
+  o += ",\"units\":\"length a, viscosity eta0, force F0, time eta0 a^2/F0\",\"sections\":{";
+  bool first = true;
+  for (const auto& [name, params] : sections(sim)) {
+    o += std::string(first ? "" : ",") + json_string(name) + ":{";
+    first = false;
+    bool f2 = true;
+    for (const ParamInfo& p : params) {
+      o += std::string(f2 ? "" : ",") + json_string(p.key) + ":{\"value\":" + json_string(p.value) +
+           ",\"default\":" + json_string(p.fallback) + ",\"dimension\":" + json_string(p.dimension) + "}";
+      f2 = false;
+    }
+    o += "}";
+  }
+  o += "},\"derived\":{";
+  first = true;
+  for (const auto& [k, v] : derived_rows(sim)) {
+    o += std::string(first ? "" : ",") + json_string(k) + ":" + json_string(v);
+    first = false;
+  }
+  o += "},\"scene_toml\":" + json_string(sim.scene().source_text) + "}";
+  return o;
+}
+
+std::string forces_json(Simulation& sim) {
+  sim.evaluate();
+  const auto& ff = sim.force_field();
+  const Spheres& s = sim.spheres();
+  auto vec = [](const Vec3& v) {
+    return "[" + json_number(v.x()) + "," + json_number(v.y()) + "," + json_number(v.z()) + "]";
+  };
+  std::string o = "{\"scene\":" + json_string(sim.scene().name) + ",\"n\":" + std::to_string(s.size());
+  o += ",\"units\":{\"force\":\"F0\",\"torque\":\"F0 a\",\"stress\":\"F0/a^2\"},\"components\":[";
+  std::vector<Vec3> ft(s.size(), Vec3::Zero()), tt(s.size(), Vec3::Zero());
+  for (std::size_t c = 0; c < ff.components.size(); ++c) {
+    const ForceComponent& fc = ff.components[c];
+    o += std::string(c ? "," : "") + "{\"name\":" + json_string(fc.name) +
+         ",\"pair_count\":" + std::to_string(fc.pair_count) + ",\"wall_count\":" + std::to_string(fc.wall_count) +
+         ",\"wall_force\":[" + vec(fc.wall_force[0]) + "," + vec(fc.wall_force[1]) + "],\"force\":[";
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      o += (i ? "," : "") + vec(fc.force[i]);
+      ft[i] += fc.force[i];
+      tt[i] += fc.torque[i];
+    }
+    o += "],\"torque\":[";
+    for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(fc.torque[i]);
+    const Mat3 st = fc.stress(sim.geometry().box.volume());
+    o += "],\"stress\":[" + vec(st.row(0)) + "," + vec(st.row(1)) + "," + vec(st.row(2)) + "]}";
+  }
+  o += "],\"total\":{\"force\":[";
+  for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(ft[i]);
+  o += "],\"torque\":[";
+  for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(tt[i]);
+  o += "]},\"neighbor_pairs\":" + std::to_string(sim.neighbor_list().pairs().size()) + "}\n";
+  return o;
+}
+
+std::string forces_text(Simulation& sim) {
+  sim.evaluate();
+  const auto& ff = sim.force_field();
+  std::ostringstream o;
+  o << fmt::format("{} spheres, {} neighbour-list pairs\n", sim.spheres().size(),
+                   sim.neighbor_list().pairs().size());
+  for (const ForceComponent& fc : ff.components) {
+    double fmax = 0.0, tmax = 0.0;
+    Vec3 sum = Vec3::Zero();
+    for (std::size_t i = 0; i < fc.force.size(); ++i) {
+      fmax = std::max(fmax, fc.force[i].norm());
+      tmax = std::max(tmax, fc.torque[i].norm());
+      sum += fc.force[i];
+    }
+    o << fmt::format("  {:<12} pairs {:>7}  wall contacts {:>5}  max|F| {:.6e} F0  max|T| {:.6e} F0 a  "
+                     "|sum F + F_walls| {:.2e}\n",
+                     fc.name, fc.pair_count, fc.wall_count, fmax, tmax,
+                     (sum + fc.wall_force[0] + fc.wall_force[1]).norm());
+  }
+  return o.str();
+}
+
+void write_run_outputs(const std::string& dir, const Simulation& sim, const RunResult& res) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "--out", "cannot create the output folder: " + ec.message());
+  const Derived& d = sim.derived();
+  const double eta0 = sim.scene().solvent.eta0;
+
+  std::string j = "{\n";
+  j += "\"sphlub_version\":" + json_string(SPHLUB_VERSION) + ",\n";
+  j += "\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err) + ",\n";
+  j += "\"eta_r_definition\":\"1 + sigma_xz(particles on walls) / (eta0 gdot_eff)\",\n";
+  j += "\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot_eff_err\":" + json_number(res.gdot_eff_err) + ",\n";
+  j += "\"gdot_nominal\":" + json_number(d.gdot) + ",\"gdot_star\":" + json_number(d.gdot_star) +
+       ",\"gdot_eff_star\":" + json_number(shear_rate_to_star(res.gdot_eff, eta0)) + ",\n";
+  j += "\"sigma_xz\":" + json_number(res.sigma_particles + eta0 * res.gdot_eff) +
+       ",\"sigma_xz_particles\":" + json_number(res.sigma_particles) +
+       ",\"sigma_xz_particles_err\":" + json_number(res.sigma_particles_err) + ",\n";
+  j += "\"sigma_xz_by_component\":{";
+  for (std::size_t c = 0; c < res.components.size(); ++c)
+    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":" + json_number(res.sigma_component[c]);
+  j += "},\n\"stress_tensor_by_component\":{";
+  for (std::size_t c = 0; c < res.components.size(); ++c) {
+    const Mat3& m = res.stress_component[c];
+    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":[";
+    for (int r = 0; r < 3; ++r)
+      j += std::string(r ? "," : "") + "[" + json_number(m(r, 0)) + "," + json_number(m(r, 1)) + "," + json_number(m(r, 2)) + "]";
+    j += "]";
+  }
+  j += "},\n";
+  j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) + ",\"steps\":" + std::to_string(res.steps) +
+       ",\"dt\":" + json_number(d.dt) + ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
+  j += "\"min_gap\":" + json_number(res.min_gap) + ",\"momentum_residual\":" + json_number(res.momentum_residual) +
+       ",\"max_sweeps_used\":" + std::to_string(res.max_sweeps_used) +
+       ",\"max_substeps_used\":" + std::to_string(res.max_substeps_used) + ",\n";
+  j += "\"wall_seconds\":" + json_number(res.wall_seconds) + ",\n";
+  j += "\"scene\":" + describe_json(sim) + "\n}\n";
+  write_file((fs::path(dir) / "summary.json").string(), j);
+
+  std::ostringstream ts;
+  ts << "# sphlub time series; scene " << sim.scene().name << "; sigma in F0/a^2, gdot in F0/(eta0 a^2)\n";
+  ts << "step,strain,time,gdot_eff,sigma_particles,eta_r_inst";
+  for (const std::string& c : res.components) ts << ",sigma_" << c;
+  ts << ",min_gap,sweeps,substeps,kinetic\n";
+  for (const Sample& s : res.series) {
+    ts << fmt::format("{},{:.8g},{:.8g},{:.10g},{:.10g},{:.10g}", s.step, s.strain, s.time, s.gdot_eff,
+                      s.sigma_particles, s.gdot_eff != 0.0 ? 1.0 + s.sigma_particles / (eta0 * s.gdot_eff) : 0.0);
+    for (double v : s.sigma) ts << fmt::format(",{:.10g}", v);
+    ts << fmt::format(",{:.6e},{:.3g},{:.3g},{:.6e}\n", s.min_gap, s.sweeps, s.substeps, s.kinetic);
+  }
+  write_file((fs::path(dir) / "timeseries.csv").string(), ts.str());
+
+  std::ostringstream gs;
+  gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = (9/8)(|n.v|/s) "
+        "sqrt(3a'/(2s)); nominal gdot = "
+     << fmt::format("{:.10g}", d.gdot) << "\n";
+  gs << "s,v_n,gdot_loc,gdot_loc_over_gdot\n";
+  for (const GapSample& g : res.gap_samples)
+    gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc, d.gdot > 0 ? g.gdot_loc / d.gdot : 0.0);
+  write_file((fs::path(dir) / "gap_samples.csv").string(), gs.str());
+  write_file((fs::path(dir) / "scene.toml").string(), "# resolved scene (after --set)\n" + sim.scene().source_text + "\n");
+  write_file((fs::path(dir) / "describe.txt").string(), describe_text(sim));
+
+  // plots
+  PlotSpec p;
+  p.title = fmt::format("eta_r vs strain (phi = {:.3f}, gdot* = {:.3g}); mean {:.4g} +- {:.2g}", d.phi,
+                        d.gdot_star, res.eta_r, res.eta_r_err);
+  p.xlabel = "strain";
+  p.ylabel = "eta_r (instantaneous)";
+  PlotSeries ser;
+  ser.label = "1 + sigma_xz / (eta0 gdot_eff)";
+  for (const Sample& s : res.series) {
+    if (s.gdot_eff == 0.0) continue;
+    ser.x.push_back(s.strain);
+    ser.y.push_back(1.0 + s.sigma_particles / (eta0 * s.gdot_eff));
+  }
+  p.series.push_back(ser);
+  write_svg_plot((fs::path(dir) / "eta_r_vs_strain.svg").string(), p);
+  if (!res.gap_samples.empty() && d.gdot > 0) {
+    PlotSpec g;
+    g.title = "local gap shear rate (seed Fig. 2)";
+    g.xlabel = "gap s / a";
+    g.ylabel = "gdot_loc / gdot";
+    g.log_x = g.log_y = true;
+    PlotSeries sc;
+    sc.label = "lubricated pairs";
+    sc.line = false;
+    sc.markers = true;
+    for (const GapSample& q : res.gap_samples) {
+      sc.x.push_back(q.s);
+      sc.y.push_back(q.gdot_loc / d.gdot);
+    }
+    g.series.push_back(sc);
+    PlotSeries env;
+    env.label = "V = 2 a gdot: (9/8)(a/s)(3a/s)^(1/2)";
+    for (double s = 1e-4; s <= 1.0; s *= 1.5) {
+      env.x.push_back(s);
+      env.y.push_back((9.0 / 8.0) * (2.0 / s) * std::sqrt(3.0 * 0.5 / (2.0 * s)));
+    }
+    g.series.push_back(env);
+    write_svg_plot((fs::path(dir) / "gap_shear_rates.svg").string(), g);
+  }
+}
+
+}  // namespace sphlub

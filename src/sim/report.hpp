@@ -1,0 +1,24 @@
+// Human- and machine-readable reports of a simulation: the resolved scene (`describe`), the
+// forces of the initial state (`forces`), and the output folder of a run.
+#pragma once
+#include <string>
+
+#include "sim/simulation.hpp"
+
+namespace sphlub {
+
+// Every effect and parameter with value, default and dimension; fields allocated; cut-offs;
+// units; derived quantities. The same text heads every output.
+std::string describe_text(const Simulation& sim);
+// The same as a JSON object (for summary.json).
+std::string describe_json(const Simulation& sim);
+
+// Per-sphere force and torque per effect, totals and pair counts, as JSON.
+std::string forces_json(Simulation& sim);
+// A short table of the same for the terminal.
+std::string forces_text(Simulation& sim);
+
+// Writes summary.json, timeseries.csv, gap_samples.csv, scene.toml and SVG plots into `dir`.
+void write_run_outputs(const std::string& dir, const Simulation& sim, const RunResult& res);
+
+}  // namespace sphlub

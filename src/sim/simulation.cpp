@@ -1,0 +1,208 @@
+#include "sim/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <ostream>
+
+#include "core/constants.hpp"
+#include "core/error.hpp"
+#include "effects/lubrication.hpp"
+#include "observables/statistics.hpp"
+
+namespace sphlub {
+
+namespace {
+
+double pair_list_cutoff(const Spheres& s, const ForceField& ff) {
+  return 2.0 * s.max_radius() + ff.max_gap_cutoff();
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene) : Simulation(scene, build_spheres(scene)) {}
+
+Simulation::Simulation(const Scene& scene, Spheres spheres)
+    : scene_(scene),
+      geo_(scene.geometry()),
+      spheres_(std::move(spheres)),
+      nl_(std::max(pair_list_cutoff(spheres_, ForceField{scene.effects, {}}), 1e-9),
+          scene.neighbor.skin),
+      integrator_(scene.integrator) {
+  init();
+}
+
+void Simulation::init() {
+  ff_.effects = scene_.effects;
+  const std::string& file = scene_.name;
+  // periodic lengths must hold the minimum image of the interaction range
+  for (int k = 0; k < 3; ++k) {
+    if (geo_.box.periodic[k] && geo_.box.length[k] < 2.0 * (nl_.cutoff() + nl_.skin())) {
+      throw InputError(file, "box.length",
+                       fmt::format("periodic length {} = {:.6g} a is below 2 (interaction range + "
+                                   "skin) = {:.6g} a: enlarge the box",
+                                   "xyz"[k], geo_.box.length[k], 2.0 * (nl_.cutoff() + nl_.skin())));
+    }
+  }
+  Derived& d = derived_;
+  d.n = spheres_.size();
+  double vs = 0.0;
+  for (double r : spheres_.radius) vs += 4.0 / 3.0 * kPi * r * r * r;
+  d.phi = vs / geo_.box.volume();
+  d.gdot = geo_.nominal_shear_rate();
+  d.gdot_star = shear_rate_to_star(d.gdot, scene_.solvent.eta0);
+  d.wall_speed = geo_.walls.speed;
+  d.dt = scene_.integrator.dt > 0.0 ? scene_.integrator.dt
+                                    : scene_.integrator.strain_per_step / d.gdot;
+  d.steps = scene_.run.steps > 0
+                ? scene_.run.steps
+                : static_cast<long>(std::ceil(scene_.run.strain / (d.gdot * d.dt) - 1e-9));
+  d.transient_steps =
+      d.gdot > 0.0 ? static_cast<long>(std::ceil(scene_.run.transient_strain / (d.gdot * d.dt)))
+                   : 0;
+  d.pair_cutoff = nl_.cutoff();
+  d.stokes = scene_.spheres.density * d.gdot / scene_.solvent.eta0;
+  d.gdot_c_star = scene_.solvent.gdot_c_star;
+  if (const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"))) {
+    double m = 0.0;
+    for (double mi : spheres_.mass) m += mi;
+    m /= std::max<std::size_t>(1, spheres_.size());
+    d.lubrication_explicit_limit = lub->explicit_limit(spheres_.max_radius(), m);
+  }
+  nl_.update(geo_.box, spheres_.x, true);
+  evaluate();
+}
+
+void Simulation::evaluate() { Integrator::evaluate_all(geo_, spheres_, ff_, nl_.pairs()); }
+
+StepStats Simulation::step() {
+  StepStats st = integrator_.step(geo_, spheres_, ff_, nl_, derived_.dt);
+  time_ += derived_.dt;
+  return st;
+}
+
+RunResult Simulation::run(std::ostream* progress) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  RunResult res;
+  const std::size_t nc = ff_.effects.size();
+  for (const auto& e : ff_.effects) res.components.emplace_back(e->type());
+  const long every = scene_.output.every;
+  const Lubrication* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+  const Vec3 p0 = total_momentum(spheres_);
+  Vec3 wall_impulse = Vec3::Zero();
+  double wall_impulse_abs = 0.0;
+  std::vector<double> sig_acc(nc, 0.0);
+  std::vector<Mat3> stress_acc(nc, Mat3::Zero());
+  double sweeps_acc = 0.0, subs_acc = 0.0;
+  long acc_n = 0, stress_n = 0;
+  auto last_print = t0;
+  res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+  for (long k = 1; k <= derived_.steps; ++k) {
+    const StepStats st = step();
+    res.max_sweeps_used = std::max(res.max_sweeps_used, st.sweeps);
+    res.max_substeps_used = std::max(res.max_substeps_used, st.substeps);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const ForceComponent& fc = ff_.components[c];
+      const Vec3 fw = fc.wall_force[0] + fc.wall_force[1];
+      wall_impulse += derived_.dt * fw;
+      wall_impulse_abs += derived_.dt * (fc.wall_force[0].norm() + fc.wall_force[1].norm());
+      if (geo_.walls.enabled) sig_acc[c] += wall_shear_stress(geo_, fc);
+    }
+    sweeps_acc += static_cast<double>(st.sweeps);
+    subs_acc += static_cast<double>(st.substeps);
+    ++acc_n;
+    if (k > derived_.transient_steps) {
+      for (std::size_t c = 0; c < nc; ++c) stress_acc[c] += ff_.components[c].stress(geo_.box.volume());
+      ++stress_n;
+    }
+    if (k % every == 0 || k == derived_.steps) {
+      Sample s;
+      s.step = k;
+      s.time = time_;
+      s.strain = derived_.gdot * time_;
+      s.sigma.resize(nc);
+      for (std::size_t c = 0; c < nc; ++c) {
+        s.sigma[c] = sig_acc[c] / static_cast<double>(acc_n);
+        s.sigma_particles += s.sigma[c];
+        sig_acc[c] = 0.0;
+      }
+      s.gdot_eff = geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
+      s.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+      res.min_gap = std::min(res.min_gap, s.min_gap);
+      s.sweeps = sweeps_acc / static_cast<double>(acc_n);
+      s.substeps = subs_acc / static_cast<double>(acc_n);
+      s.kinetic = kinetic_energy(spheres_);
+      sweeps_acc = subs_acc = 0.0;
+      acc_n = 0;
+      res.series.push_back(s);
+      if (lub && k > derived_.transient_steps) {
+        collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub,
+                            static_cast<std::size_t>(scene_.output.gap_samples), res.gap_samples);
+      }
+    }
+    const auto now = clock::now();
+    if (progress && (std::chrono::duration<double>(now - last_print).count() > 2.0 ||
+                     k == derived_.steps)) {
+      last_print = now;
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double rate = static_cast<double>(k) / el;
+      const Sample* last = res.series.empty() ? nullptr : &res.series.back();
+      *progress << fmt::format(
+          "  step {:>8}/{} strain {:.3f}  {:.0f} steps/s ({:.3g} sphere-steps/s)  ETA {:.0f} s  "
+          "eta_r(now) {:.3f}  min gap {:.2e}\n",
+          k, derived_.steps, derived_.gdot * time_, rate, rate * static_cast<double>(derived_.n),
+          static_cast<double>(derived_.steps - k) / rate,
+          last && last->gdot_eff > 0 ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
+                                     : std::nan(""),
+          last ? last->min_gap : std::nan(""));
+      progress->flush();
+    }
+  }
+  res.steps = derived_.steps;
+  res.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  const Vec3 dp = total_momentum(spheres_) - p0 + wall_impulse;
+  res.momentum_residual = dp.norm() / std::max(wall_impulse_abs + total_momentum(spheres_).norm() + p0.norm(), 1e-300);
+
+  // averages after the transient: eta_r per block as a ratio of block means
+  std::vector<double> sig, gd;
+  for (const Sample& s : res.series) {
+    if (s.step <= derived_.transient_steps) continue;
+    sig.push_back(s.sigma_particles);
+    gd.push_back(s.gdot_eff);
+  }
+  res.samples_averaged = static_cast<long>(sig.size());
+  res.sigma_component.assign(nc, 0.0);
+  for (const Sample& s : res.series) {
+    if (s.step <= derived_.transient_steps) continue;
+    for (std::size_t c = 0; c < nc; ++c) res.sigma_component[c] += s.sigma[c] / static_cast<double>(sig.size());
+  }
+  res.stress_component.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c)
+    res.stress_component[c] = stress_n > 0 ? Mat3(stress_acc[c] / static_cast<double>(stress_n)) : Mat3::Zero();
+  if (!sig.empty() && geo_.walls.enabled) {
+    const BlockAverage bs = block_average(sig, static_cast<std::size_t>(scene_.output.blocks));
+    const BlockAverage bg = block_average(gd, static_cast<std::size_t>(scene_.output.blocks));
+    res.sigma_particles = bs.mean;
+    res.sigma_particles_err = bs.stderr_mean;
+    res.gdot_eff = bg.mean;
+    res.gdot_eff_err = bg.stderr_mean;
+    const std::size_t nb = bs.blocks;
+    const std::size_t per = sig.size() / nb;
+    std::vector<double> eta_blocks;
+    for (std::size_t b = 0; b < nb; ++b) {
+      double ss = 0.0, gg = 0.0;
+      for (std::size_t q = b * per; q < (b + 1) * per; ++q) {
+        ss += sig[q];
+        gg += gd[q];
+      }
+      eta_blocks.push_back(1.0 + ss / (scene_.solvent.eta0 * gg));
+    }
+    const BlockAverage be = block_average(eta_blocks, nb);
+    res.eta_r = 1.0 + res.sigma_particles / (scene_.solvent.eta0 * res.gdot_eff);
+    res.eta_r_err = be.stderr_mean;
+  }
+  return res;
+}
+
+}  // namespace sphlub

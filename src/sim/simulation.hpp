@@ -1,0 +1,95 @@
+// A Simulation owns the pieces of one run (geometry, spheres, effects, neighbour list,
+// integrator) and passes each call what it needs.
+#pragma once
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "integrators/integrator.hpp"
+#include "io/scene.hpp"
+#include "neighbor/verlet_list.hpp"
+#include "observables/rheometry.hpp"
+
+namespace sphlub {
+
+// Quantities derived from the scene, as printed by `describe` and stored with every result.
+struct Derived {
+  std::size_t n = 0;
+  double phi = 0.0;
+  double gdot = 0.0;        // nominal 2 V_w / L_z (F0/(eta0 a^2))
+  double gdot_star = 0.0;   // 6 pi eta0 a^2 gdot / F0
+  double wall_speed = 0.0;  // V_w
+  double dt = 0.0;
+  long steps = 0;
+  long transient_steps = 0;
+  double pair_cutoff = 0.0;  // centre-centre distance of the neighbour list (without skin)
+  double stokes = 0.0;       // density a^2 gdot / eta0
+  double lubrication_explicit_limit = 0.0;  // 0 if no lubrication
+  double gdot_c_star = 0.0;
+};
+
+struct Sample {
+  long step = 0;
+  double strain = 0.0, time = 0.0;
+  std::vector<double> sigma;  // wall shear stress per component, mean over the interval
+  double sigma_particles = 0.0;
+  double gdot_eff = 0.0;
+  double min_gap = 0.0;
+  double sweeps = 0.0, substeps = 0.0;  // mean per step over the interval
+  double kinetic = 0.0;
+};
+
+struct RunResult {
+  std::vector<Sample> series;
+  std::vector<std::string> components;
+  std::vector<GapSample> gap_samples;
+  double eta_r = 0.0, eta_r_err = 0.0;
+  double sigma_particles = 0.0, sigma_particles_err = 0.0;
+  double gdot_eff = 0.0, gdot_eff_err = 0.0;
+  std::vector<double> sigma_component;          // mean wall stress per component
+  std::vector<Mat3> stress_component;           // mean virial stress tensor per component
+  double min_gap = 0.0;
+  long steps = 0;
+  long samples_averaged = 0;
+  double wall_seconds = 0.0;
+  double momentum_residual = 0.0;  // |P_end - P_0 + sum dt F_walls| / (sum dt |F_walls| + |P|)
+  long max_sweeps_used = 0;
+  long max_substeps_used = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene);
+  Simulation(const Scene& scene, Spheres spheres);
+
+  const Scene& scene() const { return scene_; }
+  const Derived& derived() const { return derived_; }
+  const Geometry& geometry() const { return geo_; }
+  Spheres& spheres() { return spheres_; }
+  const Spheres& spheres() const { return spheres_; }
+  ForceField& force_field() { return ff_; }
+  const ForceField& force_field() const { return ff_; }
+  const VerletList& neighbor_list() const { return nl_; }
+  double time() const { return time_; }
+
+  // Evaluates every effect on the current state (no stepping).
+  void evaluate();
+  // One step; returns its statistics.
+  StepStats step();
+  // Runs the scene's length with sampling; progress lines go to `progress` if not null.
+  RunResult run(std::ostream* progress);
+
+ private:
+  void init();
+  Scene scene_;
+  Geometry geo_;
+  Spheres spheres_;
+  ForceField ff_;
+  VerletList nl_;
+  Integrator integrator_;
+  Derived derived_;
+  double time_ = 0.0;
+};
+
+}  // namespace sphlub

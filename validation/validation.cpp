@@ -1,0 +1,109 @@
+#include "validation/validation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+
+#include "io/json.hpp"
+#include "validation/cases.hpp"
+
+namespace sphlub {
+
+const std::vector<ValidationCase>& validation_cases() {
+  static const std::vector<ValidationCase> cases = {
+      {"two_sphere_resistance", "lubrication models vs their formulas; exact series vs table",
+       &case_two_sphere_resistance},
+      {"squeeze_approach", "constant-force approach of two spheres vs the overdamped exponential",
+       &case_squeeze_approach},
+      {"sphere_wall_approach", "constant-force approach to a wall vs the sphere-wall law",
+       &case_sphere_wall_approach},
+      {"head_on_stability", "fast head-on collision at 100x the explicit limit",
+       &case_head_on_stability},
+      {"dense_shear_stability", "phi = 0.55, high gdot*: finite, no overlap, momentum balance",
+       &case_dense_shear_stability},
+      {"momentum_conservation", "fully periodic: total momentum conserved",
+       &case_momentum_conservation},
+      {"thinning_limits", "power_law_cutoff limits and thinning at phi = 0.4",
+       &case_thinning_limits},
+      {"ld_viscosity_phi", "Newtonian eta_r(phi) vs Krieger-Dougherty and Zarraga et al.",
+       &case_ld_viscosity_phi},
+  };
+  return cases;
+}
+
+int run_validation_cli(const std::vector<std::string>& names, bool quick, const std::string& json,
+                       const std::string& out_dir) {
+  std::vector<const ValidationCase*> todo;
+  for (const ValidationCase& c : validation_cases()) {
+    if (names.empty()) todo.push_back(&c);
+  }
+  for (const std::string& n : names) {
+    const ValidationCase* found = nullptr;
+    for (const ValidationCase& c : validation_cases())
+      if (n == c.name) found = &c;
+    if (!found) {
+      std::string all;
+      for (const ValidationCase& c : validation_cases()) all += std::string(all.empty() ? "" : ", ") + c.name;
+      std::cerr << "sphlub: error: unknown validation case '" << n << "'; allowed: " << all << "\n";
+      return 2;
+    }
+    todo.push_back(found);
+  }
+  std::vector<CaseResult> rows;
+  for (const ValidationCase* c : todo) {
+    std::cerr << fmt::format("== {} ({}){}\n", c->name, c->summary, quick ? " [quick]" : "");
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<CaseResult> r;
+    try {
+      r = c->run(quick, out_dir);
+    } catch (const std::exception& e) {
+      CaseResult f;
+      f.name = c->name;
+      f.metric = "ran without error";
+      f.detail = e.what();
+      f.passed = false;
+      r.push_back(f);
+    }
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (CaseResult& x : r) {
+      if (x.wall_seconds == 0.0) x.wall_seconds = secs / static_cast<double>(r.size());
+      rows.push_back(x);
+    }
+  }
+  bool all = true;
+  std::cout << fmt::format("{:<24} {:<52} {:>13} {:>13} {:>10} {:>6} {:>8}\n", "case", "metric",
+                           "value", "reference", "tolerance", "pass", "seconds");
+  for (const CaseResult& r : rows) {
+    all = all && r.passed;
+    std::cout << fmt::format("{:<24} {:<52} {:>13.6g} {:>13.6g} {:>10.3g} {:>6} {:>8.2f}\n", r.name,
+                             r.metric, r.value, r.reference, r.tolerance, r.passed ? "yes" : "NO",
+                             r.wall_seconds);
+    if (!r.detail.empty() && !r.passed) std::cout << "    " << r.detail << "\n";
+  }
+  std::cout << fmt::format("{} of {} checks passed\n",
+                           std::count_if(rows.begin(), rows.end(), [](auto& r) { return r.passed; }),
+                           rows.size());
+  if (!json.empty()) {
+    std::string j = "{\"cases\":[";
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const CaseResult& r = rows[k];
+      j += std::string(k ? ",\n" : "\n") + "{\"name\":" + json_string(r.name) + ",\"metric\":" +
+           json_string(r.metric) + ",\"value\":" + json_number(r.value) + ",\"reference\":" +
+           json_number(r.reference) + ",\"tolerance\":" + json_number(r.tolerance) +
+           ",\"passed\":" + (r.passed ? "true" : "false") + ",\"wall_seconds\":" +
+           json_number(r.wall_seconds) + ",\"detail\":" + json_string(r.detail) + "}";
+    }
+    j += std::string("\n],\"quick\":") + (quick ? "true" : "false") + ",\"passed\":" + (all ? "true" : "false") + "}\n";
+    std::ofstream out(json);
+    if (!out) {
+      std::cerr << "sphlub: error: " << json << ": key '--json': cannot open for writing\n";
+      return 2;
+    }
+    out << j;
+  }
+  return all ? 0 : 1;
+}
+
+}  // namespace sphlub
