@@ -70,12 +70,24 @@ void build_benchmark(benchmark::State& state, bool shuffle_order) {
   state.counters["pairs_per_sphere"] = static_cast<double>(list.pairs().size()) / n;
   state.counters["bytes_per_sphere"] = static_cast<double>(list.memory_bytes()) / n;
 }
-void BM_NeighborBuild(benchmark::State& state) { build_benchmark(state, false); }
-void BM_NeighborBuildShuffled(benchmark::State& state) { build_benchmark(state, true); }
+void BM_NeighborBuild(benchmark::State& state) {
+  build_benchmark(state, false);
+}
+void BM_NeighborBuildShuffled(benchmark::State& state) {
+  build_benchmark(state, true);
+}
 // UseRealTime adds "/real_time" to the name, so "/1000/" (the smoke filter) selects N = 1000.
-BENCHMARK(BM_NeighborBuild)->Arg(1000)->Arg(10000)->Arg(100000)->UseRealTime()
+BENCHMARK(BM_NeighborBuild)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighborBuildShuffled)->Arg(1000)->Arg(10000)->Arg(100000)->UseRealTime()
+BENCHMARK(BM_NeighborBuildShuffled)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 // The per-step cost when no rebuild is due: the displacement check alone.
@@ -87,7 +99,11 @@ void BM_NeighborCheck(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(list.update(p.box, p.x));
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(n));
 }
-BENCHMARK(BM_NeighborCheck)->Arg(1000)->Arg(10000)->Arg(100000)->UseRealTime()
+BENCHMARK(BM_NeighborCheck)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

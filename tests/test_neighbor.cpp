@@ -96,8 +96,7 @@ std::vector<Vec3> clustered_config(const Box& box, std::size_t n, double rc, Rng
   std::vector<IndexPair> missing, extra;
   std::set_difference(want.begin(), want.end(), got.begin(), got.end(),
                       std::back_inserter(missing));
-  std::set_difference(got.begin(), got.end(), want.begin(), want.end(),
-                      std::back_inserter(extra));
+  std::set_difference(got.begin(), got.end(), want.begin(), want.end(), std::back_inserter(extra));
   auto f = ::testing::AssertionFailure();
   f << got.size() << " pairs vs oracle " << want.size() << "; missing " << missing.size()
     << ", extra " << extra.size();
@@ -107,8 +106,7 @@ std::vector<Vec3> clustered_config(const Box& box, std::size_t n, double rc, Rng
 }
 
 // Builds with (cutoff, skin) and compares with the oracle at cutoff + skin.
-void expect_matches_oracle(const Box& box, const std::vector<Vec3>& x, double cutoff,
-                           double skin) {
+void expect_matches_oracle(const Box& box, const std::vector<Vec3>& x, double cutoff, double skin) {
   SCOPED_TRACE(describe(box, cutoff, skin, x.size()));
   VerletList list(cutoff, skin);
   EXPECT_TRUE(list.update(box, x));
@@ -118,7 +116,8 @@ void expect_matches_oracle(const Box& box, const std::vector<Vec3>& x, double cu
 
 // Number of spheres giving about `per_rc3` centres per (cutoff + skin)^3, at least a few.
 std::size_t count_for(const Box& box, double rc, double per_rc3) {
-  return std::max<std::size_t>(8, static_cast<std::size_t>(per_rc3 * box.volume() / (rc * rc * rc)));
+  return std::max<std::size_t>(8,
+                               static_cast<std::size_t>(per_rc3 * box.volume() / (rc * rc * rc)));
 }
 
 TEST(VerletList, OracleFullyPeriodicCube) {

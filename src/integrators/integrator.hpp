@@ -29,9 +29,9 @@ namespace sphlub {
 struct IntegratorParams {
   std::string type = "splitting";
   double dt = 0.0;
-  double strain_per_step = 2e-4;
+  double strain_per_step = 1e-4;
   double sweep_tol = 1e-2;
-  long max_sweeps = 256;
+  long max_sweeps = 128;
   double substep_safety = 0.5;
   long max_substeps = 4096;
 

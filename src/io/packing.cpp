@@ -241,7 +241,8 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
     half[k] = 0.5 * box.length[k];
   }
   double energy_checkpoint = std::numeric_limits<double>::infinity();
-  int at_target_since = -1;
+  int stalled_since = 0;  // last iteration the push radius grew
+  constexpr int kStallWindow = 2000;
 
   for (int iter = 1; iter <= kMaxIterations; ++iter) {
     grid.assign(x);
@@ -309,21 +310,22 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
       return result;
     }
 
-    // Stagnation at the target radius: a jammed (or nearly) state relaxes too slowly to finish
-    // within the budget, so give up early with the reason rather than spin.
-    if (at_target) {
-      if (at_target_since < 0) at_target_since = iter;
-      if ((iter - at_target_since) % 2000 == 1999) {
-        if (energy > 0.5 * energy_checkpoint) {
-          throw PackingError(fmt::format(
-              "packing: jammed at phi = {:.6g} (effective phi with min_gap/2 added to the radius "
-              "{:.6g}): overlaps stopped decreasing after {} iterations; lower phi or min_gap",
-              phi, phi_eff, iter));
-        }
-        energy_checkpoint = energy;
-      }
-    } else if (max_overlap < kGrowWhenOverlapBelow * r_push) {
+    // Stagnation: a jammed (or nearly) state relaxes too slowly to finish within the budget,
+    // so give up early with the reason rather than spin. Checked over windows of iterations
+    // at a fixed push radius (the overlap energy only compares at equal radius).
+    if (!at_target && max_overlap < kGrowWhenOverlapBelow * r_push) {
       r_push = std::min(r_push * kGrowFactor, r_target);
+      stalled_since = iter;
+      energy_checkpoint = std::numeric_limits<double>::infinity();
+    } else if ((iter - stalled_since) % kStallWindow == 0) {
+      if (energy > 0.5 * energy_checkpoint) {
+        throw PackingError(fmt::format(
+            "packing: jammed at phi = {:.6g} (effective phi with min_gap/2 added to the radius "
+            "{:.6g}, reached {:.6g}): overlaps stopped decreasing after {} iterations; lower phi "
+            "or min_gap",
+            phi, phi_eff, phi_eff * std::pow(r_push / r_target, 3), iter));
+      }
+      energy_checkpoint = energy;
     }
 
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -333,6 +335,15 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
         if (box.periodic[k]) {
           p[k] = wrap_into(p[k], len[k]);
         } else {
+          // Mirror a crossing back inside rather than clamp onto the bound: clamping leaves
+          // ~15% of the spheres pinned at exactly the minimum wall gap (a stiff start for
+          // wall lubrication); mirroring leaves almost none and converges as fast. The clamp
+          // catches a mirror past the other bound in a thin slab.
+          if (p[k] < lo[k]) {
+            p[k] = 2.0 * lo[k] - p[k];
+          } else if (p[k] > hi[k]) {
+            p[k] = 2.0 * hi[k] - p[k];
+          }
           p[k] = std::clamp(p[k], lo[k], hi[k]);
         }
       }

@@ -8,8 +8,9 @@
 //   1. centres are drawn uniformly at random (overlaps allowed) in the allowed region;
 //   2. every iteration each overlapping pair is pushed apart along its centre line (Jacobi
 //      update, i.e. a steepest-descent step of the harmonic overlap energy), over-relaxed by
-//      1.85 so that pairs end slightly apart instead of just touching; bounded directions are
-//      then clamped back into range;
+//      1.85 so that pairs end slightly apart instead of just touching; a centre that crosses a
+//      bound of its allowed range is mirrored back inside (so few spheres end at exactly the
+//      minimum wall gap);
 //   3. the push radius starts where the packing is moderately dense (phi_eff = 0.4; lower would
 //      only add growth steps) and grows by 3% whenever the largest overlap is below 10% of it,
 //      up to the target R' = (1 + 1e-3) R with R = radius + min_gap / 2 (the 1e-3 inflation

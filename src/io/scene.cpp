@@ -275,6 +275,8 @@ Spheres build_spheres(const Scene& sc) {
   Spheres s;
   const auto& sp = sc.spheres;
   std::vector<Vec3> vel, omg;
+  const double gdot0 = geo.nominal_shear_rate();
+  const double density = sp.stokes > 0.0 && gdot0 > 0.0 ? sp.stokes * sc.solvent.eta0 / gdot0 : sp.density;
   if (sp.source == "packing") {
     const long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
     if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
@@ -285,7 +287,7 @@ Spheres build_spheres(const Scene& sc) {
     } catch (const PackingError& e) {
       throw InputError(file, sp.n > 0 ? "spheres.n" : "spheres.phi", e.what());
     }
-    for (const Vec3& x : pk.x) s.add(x, sp.radius, sp.density);
+    for (const Vec3& x : pk.x) s.add(x, sp.radius, density);
   } else {
     const std::string path = sc.directory.empty() || std::filesystem::path(sp.file).is_absolute()
                                  ? sp.file
@@ -295,7 +297,7 @@ Spheres build_spheres(const Scene& sc) {
     for (std::size_t i = 0; i < ld.x.size(); ++i) {
       Vec3 x = ld.x[i];
       if (ld.has_box) x -= ld.box_lo;  // LAMMPS boxes may start anywhere; ours start at 0
-      s.add(geo.box.wrap(x), ld.radius[i], sp.density);
+      s.add(geo.box.wrap(x), ld.radius[i], density);
     }
     if (ld.has_box) {
       const Vec3 len = ld.box_hi - ld.box_lo;

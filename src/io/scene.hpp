@@ -55,7 +55,8 @@ struct SphereParams {
   double radius = 1.0;
   double min_gap = 2e-3;
   long seed = 1;
-  double density = 1e-3;
+  double density = 0.02;
+  double stokes = 0.01;
   std::string file;
   std::string velocities = "affine";
   double velocity_scale = 0.0;
@@ -69,8 +70,11 @@ struct SphereParams {
     v.number("min_gap", min_gap, "a", "packing: smallest surface gap (pairs and walls)",
              Range::non_negative());
     v.integer("seed", seed, "1", "packing: random seed", Range{0, 9.0e15});
-    v.number("density", density, "eta0^2/F0",
-             "sphere mass density (Stokes number St = density a^2 gdot / eta0)",
+    v.number("stokes", stokes, "1",
+             "Stokes number St = density a^2 gdot / eta0 fixing the density under shear (0: use "
+             "density)",
+             Range::non_negative());
+    v.number("density", density, "eta0^2/F0", "sphere mass density when stokes = 0 or no shear",
              Range::positive());
     v.text("file", file, "csv / lammps: path, relative to the scene file");
     v.choice("velocities", velocities, {"affine", "zero", "random", "file"},

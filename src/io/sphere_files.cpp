@@ -315,7 +315,7 @@ LoadedSpheres read_lammps_data(const std::string& path) {
     }
     if (got < count) {
       throw InputError(path, name,
-                       fmt::format("the section has {} lines but the header declares {} "
+                       fmt::format("the section has {} data line(s) but the header declares {} "
                                    "(each section must have exactly that many)",
                                    got, count));
     }

@@ -72,8 +72,8 @@ Adjacent adjacent_cells(int c, int n, bool periodic, double length) {
 template <bool kPairImage>
 IndexPair* scan_range(int k0, int k1, const double* sx, const double* sy, const double* sz,
                       const std::int32_t* id, std::int32_t i, const double xi[3],
-                      const double shift[3], const double len[3], const double half[3],
-                      double rc2, IndexPair* out) {
+                      const double shift[3], const double len[3], const double half[3], double rc2,
+                      IndexPair* out) {
   for (int k = k0; k < k1; ++k) {
     double dx = (sx[k] - xi[0]) + shift[0];
     double dy = (sy[k] - xi[1]) + shift[1];
@@ -132,8 +132,8 @@ void VerletList::build(const Box& box, const std::vector<Vec3>& x) {
   for (int k = 0; k < 3; ++k) {
     if (box.periodic[k] && !(box.length[k] >= 2.0 * rc)) {
       std::ostringstream os;
-      os << "VerletList: periodic box length L_" << "xyz"[k] << " = " << box.length[k]
-         << " is below 2 (cutoff + skin) = " << 2.0 * rc
+      os << "VerletList: periodic box length L_"
+         << "xyz"[k] << " = " << box.length[k] << " is below 2 (cutoff + skin) = " << 2.0 * rc
          << "; the minimum image would miss pairs (enlarge the box or reduce cutoff/skin)";
       throw std::invalid_argument(os.str());
     }
@@ -270,8 +270,9 @@ void VerletList::build(const Box& box, const std::vector<Vec3>& x) {
           const double shift[3] = {ax.shift[a], ay.shift[b], zr_shift[r]};
           IndexPair* const out = pairs_.data() + count;
           IndexPair* const end =
-              pair_image ? scan_range<true>(k0, k1, sx, sy, sz, id, i, xi, shift, len, half, rc2, out)
-                         : scan_range<false>(k0, k1, sx, sy, sz, id, i, xi, shift, len, half, rc2, out);
+              pair_image
+                  ? scan_range<true>(k0, k1, sx, sy, sz, id, i, xi, shift, len, half, rc2, out)
+                  : scan_range<false>(k0, k1, sx, sy, sz, id, i, xi, shift, len, half, rc2, out);
           count += static_cast<std::size_t>(end - out);
         }
       }

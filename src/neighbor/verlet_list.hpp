@@ -36,13 +36,13 @@ class VerletList {
   std::size_t builds_ = 0;
   std::vector<IndexPair> pairs_;
   std::vector<Vec3> x_at_build_;  // as given, so an unmoved sphere has exactly zero displacement
-  Box box_at_build_;               // a changed box invalidates the list
+  Box box_at_build_;              // a changed box invalidates the list
   // Cell-list scratch, kept between builds to avoid reallocation. The spheres are counting-sorted
   // by cell, so each cell's spheres (and runs of cells adjacent along z) are contiguous.
-  std::vector<int> cell_start_;         // cell c holds sorted slots [cell_start_[c], cell_start_[c+1])
-  std::vector<int> slot_;               // sorted slot of sphere i
+  std::vector<int> cell_start_;  // cell c holds sorted slots [cell_start_[c], cell_start_[c+1])
+  std::vector<int> slot_;        // sorted slot of sphere i
   std::vector<std::int32_t> sorted_id_;  // sphere index in each sorted slot
-  std::vector<double> sorted_x_;        // wrapped positions in slot order: all x, then all y, all z
+  std::vector<double> sorted_x_;  // wrapped positions in slot order: all x, then all y, all z
 
   bool needs_rebuild(const Box& box, const std::vector<Vec3>& x) const;
   void build(const Box& box, const std::vector<Vec3>& x);

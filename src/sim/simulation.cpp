@@ -61,7 +61,7 @@ void Simulation::init() {
       d.gdot > 0.0 ? static_cast<long>(std::ceil(scene_.run.transient_strain / (d.gdot * d.dt)))
                    : 0;
   d.pair_cutoff = nl_.cutoff();
-  d.stokes = scene_.spheres.density * d.gdot / scene_.solvent.eta0;
+  d.stokes = spheres_.size() > 0 ? spheres_.mass[0] / (4.0 / 3.0 * kPi) * d.gdot / scene_.solvent.eta0 : 0.0;
   d.gdot_c_star = scene_.solvent.gdot_c_star;
   if (const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"))) {
     double m = 0.0;
