@@ -1,6 +1,6 @@
 #include "effects/lubrication.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -26,7 +26,7 @@ Mat3 cross_matrix(const Vec3& n) {
 }  // namespace
 
 Lubrication::Lubrication(const LubricationParams& p, const SolventRheology& rheology)
-    : rheology_(rheology), p_(p) {
+    : p_(p), rheology_(rheology) {
   if (p.model == "squeeze") {
     model_ = Model::kSqueeze;
   } else if (p.model == "squeeze+log") {
@@ -249,36 +249,44 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
       continue;
     }
     // Ball-Melrose with spin: the pair's generalised force is -R U, U = (v_i, w_i, v_j, w_j),
-    // R = eta (C^T A C + P^T a_pu P) symmetric positive semi-definite; backward Euler
-    // (M + dt R) U' = M U is solved exactly (12 x 12 Cholesky), so the pair's kinetic energy
-    // cannot grow and its linear momentum is conserved.
-    using Mat12 = Eigen::Matrix<double, 12, 12>;
-    using Vec12 = Eigen::Matrix<double, 12, 1>;
-    using Mat3x12 = Eigen::Matrix<double, 3, 12>;
+    // R = eta C^T D C with C (6 x 12) mapping U to the relative surface velocity u and the
+    // tangential relative spin, D = diag(a_sq nn + a_sh (1 - nn), a_pu (1 - nn)) >= 0. Backward
+    // Euler (M + h R) U' = M U is solved exactly in the 6-dimensional contact space:
+    // U' = U - M^-1 C^T y, (1 + h eta D G) y = h eta D C U, G = C M^-1 C^T
+    // (push-through identity), so the pair's kinetic energy cannot grow and its linear momentum
+    // is conserved.
+    using Mat6 = Eigen::Matrix<double, 6, 6>;
+    using Vec6 = Eigen::Matrix<double, 6, 1>;
     const Mat3 S = cross_matrix(k.n);
     const Mat3 nn = k.n * k.n.transpose();
     const Mat3 proj = Mat3::Identity() - nn;
-    Mat3x12 C;
-    C << Mat3::Identity(), s.radius[i] * S, -Mat3::Identity(), s.radius[j] * S;
-    Mat3x12 P;
-    P << Mat3::Zero(), proj, Mat3::Zero(), -proj;
-    const Mat3 A = k.c.sq * nn + k.c.sh * proj;
-    Mat12 R = eta * (C.transpose() * A * C + k.c.pu * P.transpose() * P);
-    Vec12 mdiag;
-    mdiag << Vec3::Constant(mi), Vec3::Constant(s.inertia[i]), Vec3::Constant(mj),
-        Vec3::Constant(s.inertia[j]);
-    Vec12 U;
-    U << s.v[i], s.omega[i], s.v[j], s.omega[j];
-    Mat12 K = dt_sub * R;
-    K.diagonal() += mdiag;
-    const Vec12 U_new = K.llt().solve(mdiag.cwiseProduct(U));
-    const Vec3 Ji = mi * (U_new.segment<3>(0) - s.v[i]);
-    const Vec3 Li = s.inertia[i] * (U_new.segment<3>(3) - s.omega[i]);
-    const Vec3 Lj = s.inertia[j] * (U_new.segment<3>(9) - s.omega[j]);
-    s.v[i] = U_new.segment<3>(0);
-    s.omega[i] = U_new.segment<3>(3);
-    s.v[j] -= Ji / mj;  // exact momentum balance (equal to U_new.segment<3>(6) up to round-off)
-    s.omega[j] = U_new.segment<3>(9);
+    const double ai = s.radius[i], aj = s.radius[j];
+    const double Ii = s.inertia[i], Ij = s.inertia[j];
+    // C = [[1, a_i S, -1, a_j S], [0, P, 0, -P]]; G = C M^-1 C^T in 3x3 blocks (S S^T = P)
+    Mat6 G;
+    G.topLeftCorner<3, 3>() = (1.0 / mi + 1.0 / mj) * Mat3::Identity() + (ai * ai / Ii + aj * aj / Ij) * proj;
+    G.topRightCorner<3, 3>() = (ai / Ii - aj / Ij) * S * proj;
+    G.bottomLeftCorner<3, 3>() = G.topRightCorner<3, 3>().transpose();
+    G.bottomRightCorner<3, 3>() = (1.0 / Ii + 1.0 / Ij) * proj;
+    Mat6 D = Mat6::Zero();
+    D.topLeftCorner<3, 3>() = k.c.sq * nn + k.c.sh * proj;
+    D.bottomRightCorner<3, 3>() = k.c.pu * proj;
+    const Vec3 w_ij = s.omega[i] - s.omega[j];
+    Vec6 CU;
+    CU << v_ij + ai * (S * s.omega[i]) + aj * (S * s.omega[j]), proj * w_ij;
+    const double he = dt_sub * eta;
+    Mat6 K = he * D * G;
+    K.diagonal().array() += 1.0;
+    const Vec6 y = K.partialPivLu().solve(he * (D * CU));
+    // U' - U = -M^-1 C^T y
+    const Vec3 yu = y.head<3>(), yp = y.tail<3>();
+    const Vec3 Ji = -yu;                                // impulse on i (and +yu on j)
+    const Vec3 Li = -(ai * (S.transpose() * yu) + proj * yp);  // angular impulse on i
+    const Vec3 Lj = -(aj * (S.transpose() * yu) - proj * yp);
+    s.v[i] += Ji / mi;
+    s.v[j] -= Ji / mj;
+    s.omega[i] += Li / Ii;
+    s.omega[j] += Lj / Ij;
     out.force[i] += Ji * inv_total;
     out.force[j] -= Ji * inv_total;
     out.torque[i] += Li * inv_total;

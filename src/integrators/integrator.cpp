@@ -85,10 +85,20 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
   }
   const double dt_sub = dt / static_cast<double>(n);
   for (long sweep = 0; sweep < n; ++sweep) {
+    // the explicit (conservative) forces enter in equal parts before each sweep, so that the
+    // sweeps integrate m dv/dt = F - R v (not a kick followed by a pure decay)
+    if (!kick_f_.empty()) {
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        s.v[i] += (dt_sub / s.mass[i]) * kick_f_[i];
+        s.omega[i] += (dt_sub / s.inertia[i]) * kick_t_[i];
+      }
+    }
+    const double e_before = kinetic(s);
     for (std::size_t k = 0; k < ff.effects.size(); ++k) {
       if (!ff.effects[k]->implicit()) continue;
       static_cast<const ImplicitPairEffect&>(*ff.effects[k]).sweep(geo, s, dt_sub, dt, scratch_[k]);
     }
+    if (e_before > 0.0) energy_gain_ = std::max(energy_gain_, (kinetic(s) - e_before) / e_before);
   }
   return n;
 }
@@ -100,34 +110,48 @@ double Integrator::substep_limit(const Geometry& geo, const Spheres& s, const Fo
   // h^2 k / (m_r + h zeta) < 4; we keep it below c^2 (c = substep_safety), i.e.
   // h = [c^2 zeta + sqrt(c^4 zeta^2 + 4 c^2 k m_r)] / (2k): c sqrt(m_r/k) when inertia dominates,
   // c^2 zeta / k when the lubrication damping does.
-  double cons_cut = 0.0;
-  for (const auto& e : ff.effects)
+  double cons_cut = 0.0, any_cut = 0.0;
+  for (const auto& e : ff.effects) {
     if (!e->implicit()) cons_cut = std::max(cons_cut, e->gap_cutoff());
-  if (cons_cut == 0.0) return std::numeric_limits<double>::infinity();
+    any_cut = std::max(any_cut, e->gap_cutoff());
+  }
   const double c2 = p_.substep_safety * p_.substep_safety;
+  // a pair may close at most this fraction of its gap in one sub-step (with the approach
+  // velocity after the implicit damping, |v_n| / (1 + h zeta/m_r)): keeps large steps from
+  // jumping over the near field
+  const double cgap = 0.25 * p_.substep_safety;
   double h_min = std::numeric_limits<double>::infinity();
-  auto consider = [&](double gap, double m_r, IndexPair p, bool wall) {
+  auto consider = [&](double gap, double m_r, double v_close, IndexPair p, bool wall) {
     double k = 0.0, zeta = 0.0;
     for (const auto& e : ff.effects) {
       if (e->implicit()) {
         zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, p, wall);
-      } else {
+      } else if (gap < e->gap_cutoff()) {
         k += e->pair_stiffness(gap);
       }
     }
-    if (k <= 0.0) return;
-    const double h = (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * m_r)) / (2.0 * k);
-    h_min = std::min(h_min, h);
+    if (k > 0.0) {
+      h_min = std::min(h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * m_r)) / (2.0 * k));
+    }
+    const double g = std::max(gap, 1e-8);
+    const double excess = v_close - cgap * g * zeta / m_r;
+    if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
   };
   for (const IndexPair& p : pairs) {
-    const double gap = geo.box.min_image(s.x[p.i] - s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j];
-    if (gap < cons_cut) consider(gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), p, false);
+    const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+    const double r = d.norm();
+    const double gap = r - s.radius[p.i] - s.radius[p.j];
+    if (!(gap < any_cut) || r == 0.0) continue;
+    const double v_close = -(s.v[p.i] - s.v[p.j]).dot(d) / r;
+    consider(gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), v_close, p, false);
   }
   if (geo.walls.enabled) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       for (int side = 0; side < 2; ++side) {
         const double gap = geo.wall_gap(s.x[i], s.radius[i], side);
-        if (gap < cons_cut) consider(gap, s.mass[i], IndexPair{static_cast<std::int32_t>(i), side}, true);
+        if (!(gap < any_cut)) continue;
+        const double v_close = side == 0 ? -s.v[i].z() : s.v[i].z();
+        consider(gap, s.mass[i], v_close, IndexPair{static_cast<std::int32_t>(i), side}, true);
       }
     }
   }
@@ -143,7 +167,7 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   }
   v0_ = s.v;
   w0_ = s.omega;
-  const double ke0 = kinetic(s);
+  energy_gain_ = -1.0;
   long nsw = n_sweep_;
   st.sweeps += run_sweeps(geo, s, ff, h, nsw, v0_, w0_);
   v1_ = s.v;
@@ -178,7 +202,7 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   s.v = v1_;
   s.omega = w1_;
   n_sweep_ = decreased ? nsw / 2 : nsw;
-  if (ke0 > 0.0) st.implicit_energy_gain = std::max(st.implicit_energy_gain, (kinetic(s) - ke0) / ke0);
+  st.implicit_energy_gain = std::max(st.implicit_energy_gain, energy_gain_);
   for (std::size_t k = 0; k < ff.effects.size(); ++k) {
     if (!ff.effects[k]->implicit()) continue;
     add_scaled(mean[k], best_[k], weight);
@@ -189,10 +213,10 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
 
 StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField& ff,
                                      VerletList& nl, double dt) {
-  // Per sub-step h (physics.md 2.6 order, with the repulsion in the explicit kick):
-  //   kick by the conservative forces, v += h F(x)/m; implicit lubrication sweeps on the kicked
-  //   velocities (so a pair driven by a force relaxes to F/zeta in the overdamped limit);
-  //   drift x += h v; conservative forces at the new positions.
+  // Per sub-step h: N_sweep sweeps of h/N_sweep, each = kick by the conservative forces
+  //   F(x) (held over the sub-step) + one pairwise implicit pass, so that a pair driven by a
+  //   force relaxes to F/zeta in the overdamped limit; then drift x += h v and forces at the new
+  //   positions.
   StepStats st;
   const std::size_t n = s.size();
   std::vector<std::size_t> cons;
@@ -211,43 +235,52 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
     eval_cons();
     have_conservative_forces_ = true;
   }
-  long nsub = 1;
-  if (!cons.empty()) {
-    const double h_max = substep_limit(geo, s, ff, nl.pairs());
-    const double want = std::ceil(dt / h_max);
-    st.substeps_capped = want > static_cast<double>(p_.max_substeps);
-    nsub = st.substeps_capped ? p_.max_substeps : std::max(1L, static_cast<long>(want));
-  }
-  st.substeps = nsub;
-  const double h = dt / static_cast<double>(nsub);
-  const double weight = h / dt;
   std::vector<ForceComponent> mean(ff.effects.size());
   for (std::size_t k = 0; k < ff.effects.size(); ++k) {
     mean[k].name = std::string(ff.effects[k]->type());
     mean[k].reset(n);
   }
-  for (long sub = 0; sub < nsub; ++sub) {
+  // sub-steps chosen afresh from the current state before each one (the gaps change inside dt)
+  double t = 0.0;
+  long nsub = 0;
+  while (t < dt * (1.0 - 1e-12)) {
+    const double remaining = dt - t;
+    const long left = p_.max_substeps - nsub;
+    double h = std::min(remaining, substep_limit(geo, s, ff, nl.pairs()));
+    if (left <= 1 || h < remaining / static_cast<double>(left)) {
+      if (h < remaining / static_cast<double>(std::max(1L, left))) st.substeps_capped = true;
+      h = std::max(h, remaining / static_cast<double>(std::max(1L, left)));
+    }
+    if (remaining - h < 1e-9 * dt) h = remaining;
+    const double weight = h / dt;
+    ++nsub;
+    t += h;
     for (std::size_t k : cons) {
       add_scaled(mean[k], cons_now_[k], weight);
       mean[k].pair_count = cons_now_[k].pair_count;
       mean[k].wall_count = cons_now_[k].wall_count;
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    kick_f_.assign(cons.empty() ? 0 : n, Vec3::Zero());
+    kick_t_.assign(cons.empty() ? 0 : n, Vec3::Zero());
+    for (std::size_t i = 0; i < kick_f_.size(); ++i) {
       for (std::size_t k : cons) {
-        f += cons_now_[k].force[i];
-        t += cons_now_[k].torque[i];
+        kick_f_[i] += cons_now_[k].force[i];
+        kick_t_[i] += cons_now_[k].torque[i];
       }
-      s.v[i] += (h / s.mass[i]) * f;
-      s.omega[i] += (h / s.inertia[i]) * t;
     }
     if (ff.has_implicit()) {
       pairs_ = &nl.pairs();
       implicit_update(geo, s, ff, h, weight, mean, st);
+    } else {
+      for (std::size_t i = 0; i < kick_f_.size(); ++i) {
+        s.v[i] += (h / s.mass[i]) * kick_f_[i];
+        s.omega[i] += (h / s.inertia[i]) * kick_t_[i];
+      }
     }
     for (std::size_t i = 0; i < n; ++i) s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i]);
     if (!cons.empty()) eval_cons();
   }
+  st.substeps = nsub;
   for (std::size_t k = 0; k < ff.effects.size(); ++k) ff.components[k] = std::move(mean[k]);
   nl.update(geo.box, s.x);
   return st;

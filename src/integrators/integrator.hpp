@@ -57,8 +57,9 @@ struct StepStats {
   long substeps = 1;        // repulsion sub-steps this step
   double sweep_error = 0.0; // last relative velocity change estimate
   bool substeps_capped = false;
-  // Largest relative change of the total kinetic energy over one implicit update (should be
-  // <= 0: each pair update contracts relative velocities and conserves momentum).
+  // Largest relative change of the total kinetic energy over one pairwise implicit pass (the
+  // explicit kick excluded); <= 0 since each pair update contracts relative velocities and
+  // conserves the pair's momentum.
   double implicit_energy_gain = -1.0;
 };
 
@@ -94,6 +95,8 @@ class Integrator {
   std::vector<Vec3> v0_, w0_, v1_, w1_;
   std::vector<ForceComponent> scratch_, best_;
   const std::vector<IndexPair>* pairs_ = nullptr;
+  double energy_gain_ = -1.0;  // largest relative KE change of one pairwise pass
+  std::vector<Vec3> kick_f_, kick_t_;  // conservative force and torque held over a sub-step
 };
 
 }  // namespace sphlub

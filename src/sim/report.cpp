@@ -63,7 +63,6 @@ std::string fields_text(const Simulation& sim) {
   return f;
 }
 
-std::string escape_csv(const std::string& s) { return s; }
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);

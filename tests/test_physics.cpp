@@ -1,0 +1,188 @@
+// Properties of the effects and the integrator: Newton's third law, rigid motion gives no
+// lubrication force, F = -dU/ds, finite forces at contact, implicit updates conserve momentum and
+// never add energy, the implicit impulse tends to the explicit force for small steps.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/constants.hpp"
+#include "effects/lubrication.hpp"
+#include "effects/repulsion.hpp"
+#include "effects/rheology.hpp"
+#include "observables/rheometry.hpp"
+
+using namespace sphlub;
+
+namespace {
+
+struct Config {
+  Geometry geo;
+  Spheres s;
+  std::vector<IndexPair> pairs;
+};
+
+// A few random pairs at small gaps in a periodic box, with random velocities and spins.
+Config random_config(std::uint64_t seed, bool walls) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Config c;
+  c.geo.box.length = Vec3(30, 30, 30);
+  if (walls) {
+    c.geo.box.periodic = {true, true, false};
+    c.geo.walls.enabled = true;
+    c.geo.walls.speed = 0.7;
+  }
+  for (int p = 0; p < 6; ++p) {
+    const Vec3 centre(4.0 + 4.0 * p, 15.0 + 3.0 * u(rng), p % 2 ? 1.3 : 28.6);
+    Vec3 n(u(rng), u(rng), u(rng));
+    n.normalize();
+    const double gap = std::pow(10.0, -3.5 + 3.0 * (0.5 + 0.5 * u(rng)));
+    const double ai = 1.0, aj = p == 5 ? 0.7 : 1.0;
+    c.s.add(centre, ai, 0.5, Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)));
+    c.s.add(centre + (ai + aj + gap) * n, aj, 0.5, Vec3(u(rng), u(rng), u(rng)),
+            Vec3(u(rng), u(rng), u(rng)));
+    c.pairs.push_back({2 * p, 2 * p + 1});
+  }
+  return c;
+}
+
+Lubrication make_lub(const std::string& model, const std::string& form = "full") {
+  LubricationParams p;
+  p.model = model;
+  p.form = form;
+  p.h_cut = 0.5;
+  p.h_min = 1e-4;
+  return Lubrication(p, SolventRheology());
+}
+
+}  // namespace
+
+TEST(Lubrication, NewtonThirdLawAndWallBalance) {
+  for (const char* model : {"squeeze", "squeeze+log", "ball_melrose"}) {
+    for (bool walls : {false, true}) {
+      Config c = random_config(3, walls);
+      ForceComponent fc;
+      fc.reset(c.s.size());
+      make_lub(model).compute(c.geo, c.s, c.pairs, fc);
+      Vec3 sum = fc.wall_force[0] + fc.wall_force[1], scale = Vec3::Zero();
+      for (const Vec3& f : fc.force) {
+        sum += f;
+        scale += f.cwiseAbs();
+      }
+      EXPECT_LT(sum.norm(), 1e-13 * scale.norm()) << model;
+    }
+  }
+}
+
+TEST(Lubrication, RigidMotionGivesNoForce) {
+  // a rigid translation plus rotation of a pair: no relative surface velocity
+  Config c = random_config(5, false);
+  const Vec3 V(0.3, -0.2, 0.5), W(0.1, 0.4, -0.3);
+  for (std::size_t i = 0; i < c.s.size(); ++i) {
+    const Vec3 ctr = c.s.x[i - i % 2];
+    c.s.v[i] = V + W.cross(c.s.x[i] - ctr);
+    c.s.omega[i] = W;
+  }
+  ForceComponent fc;
+  fc.reset(c.s.size());
+  make_lub("ball_melrose").compute(c.geo, c.s, c.pairs, fc);
+  for (std::size_t i = 0; i < c.s.size(); ++i) {
+    EXPECT_LT(fc.force[i].norm(), 1e-9) << i;
+    EXPECT_LT(fc.torque[i].norm(), 1e-9) << i;
+  }
+}
+
+TEST(Lubrication, CorrectionVanishesAtCutoff) {
+  Lubrication lub = make_lub("ball_melrose", "correction");
+  const PairCoefficients at = lub.pair_coefficients(0.5 - 1e-12, 1.0, 1.0);
+  EXPECT_LT(at.sq, 1e-9);
+  EXPECT_EQ(lub.pair_coefficients(0.2, 1.0, 1.0).sh, 0.0);  // tangential only below h_cut/4
+  EXPECT_GT(lub.pair_coefficients(0.1, 1.0, 1.0).sh, 0.0);
+  // full minus correction equals the value at the cut-off
+  Lubrication full = make_lub("ball_melrose");
+  EXPECT_NEAR(full.pair_coefficients(0.01, 1, 1).sq - lub.pair_coefficients(0.01, 1, 1).sq,
+              full.pair_coefficients(0.5 - 1e-15, 1, 1).sq, 1e-9);
+}
+
+TEST(Lubrication, ImplicitSweepConservesMomentumAndNeverAddsEnergy) {
+  for (const char* model : {"squeeze", "squeeze+log", "ball_melrose"}) {
+    for (double dt : {1e-6, 1e-3, 1.0, 1e3}) {
+      Config c = random_config(11, false);
+      Lubrication lub = make_lub(model);
+      lub.prepare(c.geo, c.s, c.pairs);
+      const Vec3 p0 = total_momentum(c.s);
+      const double e0 = kinetic_energy(c.s);
+      ForceComponent fc;
+      fc.reset(c.s.size());
+      lub.sweep(c.geo, c.s, dt, dt, fc);
+      EXPECT_LT((total_momentum(c.s) - p0).norm(), 1e-13 * (1.0 + p0.norm())) << model << dt;
+      EXPECT_LE(kinetic_energy(c.s), e0 * (1.0 + 1e-14)) << model << dt;
+      for (const Vec3& v : c.s.v) EXPECT_TRUE(v.allFinite());
+    }
+  }
+}
+
+TEST(Lubrication, SmallStepImpulseMatchesExplicitForce) {
+  for (const char* model : {"squeeze", "ball_melrose"}) {
+    for (bool walls : {false, true}) {
+      Config c = random_config(13, walls);
+      Lubrication lub = make_lub(model);
+      ForceComponent exp_f, imp_f;
+      exp_f.reset(c.s.size());
+      imp_f.reset(c.s.size());
+      lub.compute(c.geo, c.s, c.pairs, exp_f);
+      Spheres s2 = c.s;
+      lub.prepare(c.geo, s2, c.pairs);
+      const double dt = 1e-10;
+      lub.sweep(c.geo, s2, dt, dt, imp_f);
+      for (std::size_t i = 0; i < c.s.size(); ++i) {
+        const double scale = 1.0 + exp_f.force[i].norm();
+        EXPECT_LT((imp_f.force[i] - exp_f.force[i]).norm(), 1e-4 * scale) << model << i;
+        EXPECT_LT((imp_f.torque[i] - exp_f.torque[i]).norm(), 1e-4 * (1.0 + exp_f.torque[i].norm()));
+      }
+      EXPECT_LT((imp_f.wall_force[0] - exp_f.wall_force[0]).norm(), 1e-4 * (1.0 + exp_f.wall_force[0].norm()));
+    }
+  }
+}
+
+TEST(Lubrication, ShearThinningScalesPairForce) {
+  SolventParams sp;
+  sp.rheology = "power_law_cutoff";
+  sp.gdot_c_star = 6.0 * kPi;  // gdot_c = 1 in reduced units
+  sp.m = 0.35;
+  SolventRheology rh(sp);
+  EXPECT_DOUBLE_EQ(rh.viscosity_ratio(0.5), 1.0);
+  EXPECT_NEAR(rh.viscosity_ratio(100.0), std::pow(100.0, -0.35), 1e-14);
+  sp.rheology = "carreau";
+  SolventRheology ca(sp);
+  EXPECT_NEAR(ca.viscosity_ratio(1e6), std::pow(1.0 + 1e12, -0.175), 1e-12);
+  EXPECT_LT(ca.viscosity_ratio(1.0), 1.0);
+}
+
+TEST(Repulsion, ForceIsMinusEnergyDerivativeAndFiniteAtContact) {
+  RepulsionParams p;
+  Repulsion rep(p);
+  for (double s : {3e-5, 1e-4, 1e-3, 5e-3, 1.5e-2}) {
+    const double h = 1e-7 * s;
+    const double fd = -(rep.energy(s + h) - rep.energy(s - h)) / (2.0 * h);
+    EXPECT_NEAR(rep.force(s), fd, 1e-6 * rep.force(s)) << s;
+    EXPECT_NEAR(rep.force(s), std::exp(-s / p.tau_inv) / (p.tau_inv * (1.0 - std::exp(-s / p.tau_inv))),
+                1e-10 * rep.force(s));
+  }
+  for (double s : {p.s_min, 0.0, -0.5, -2.0}) {
+    EXPECT_TRUE(std::isfinite(rep.force(s)));
+    EXPECT_DOUBLE_EQ(rep.force(s), rep.force(p.s_min));
+  }
+  // overlapping spheres: finite forces, equal and opposite
+  Geometry geo;
+  geo.box.length = Vec3(10, 10, 10);
+  Spheres s;
+  s.add(Vec3(5, 5, 5), 1.0, 1.0);
+  s.add(Vec3(6.5, 5, 5), 1.0, 1.0);
+  s.add(Vec3(5, 5, 5), 1.0, 1.0);  // coincident with sphere 0
+  ForceComponent fc;
+  fc.reset(3);
+  rep.compute(geo, s, {{0, 1}, {0, 2}, {1, 2}}, fc);
+  for (const Vec3& f : fc.force) EXPECT_TRUE(f.allFinite());
+  EXPECT_LT((fc.force[0] + fc.force[1] + fc.force[2]).norm(), 1e-9 * fc.force[1].norm());
+}
