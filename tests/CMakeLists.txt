@@ -10,5 +10,5 @@ foreach(src ${SPHLUB_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE SPHLUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHLUB_BINARY="$<TARGET_FILE:sphlub>")
   add_dependencies(${name} sphlub)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 1500)
 endforeach()

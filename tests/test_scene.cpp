@@ -100,11 +100,12 @@ TEST(Scene, OutOfRange) {
 }
 
 TEST(Scene, InconsistentValues) {
-  expect_error(kBase, {"box.periodic=[true, true, true]"}, "box.periodic", "fully periodic");
+  expect_error(kBase, {"box.periodic=[true, true, true]"}, "box.periodic", "fully periodic", "--set");
   expect_error(kBase, {"lubrication.h_min=0.6"}, "effects[0].h_min", "smaller than h_cut", "--set");
   expect_error(kBase, {"lubrication.h_cut=1.5"}, "effects[0].h_cut", "h_cut <= a", "--set");
-  expect_error(kBase, {"box.length=[4.0, 4.0, 10.0]"}, "box.length", "enlarge the box");
+  expect_error(kBase, {"box.length=[5.0, 5.0, 10.0]"}, "box.length", "enlarge the box");
   expect_error(kBase, {"walls.enabled=false"}, "box.periodic", "needs walls");
+  expect_error(kBase, {"box.length=[4.0, 4.0, 10.0]"}, "spheres.phi", "periodic length");
 }
 
 TEST(Scene, UnpackableVolumeFraction) {
@@ -164,5 +165,22 @@ TEST(Cli, BadInputExitsNonZeroWithMessage) {
   EXPECT_EQ(run("describe", out), 0) << out;
   EXPECT_NE(out.find("gdot* = 6 pi eta0 a^2 gdot / F0"), std::string::npos);
   EXPECT_NE(run("validate no_such_case", out), 0);
+  // a short run writes its outputs; forces writes JSON with every component
+  EXPECT_EQ(run("run --out " + dir + "/r --set run.strain=0.005 --set run.transient_strain=0 "
+                "--set output.progress=false", out), 0) << out;
+  EXPECT_NE(out.find("eta_r = "), std::string::npos) << out;
+  for (const char* f : {"summary.json", "timeseries.csv", "gap_samples.csv", "eta_r_vs_strain.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/r/" + f)) << f;
+  }
+  std::ifstream sj(dir + "/r/summary.json");
+  const std::string summary((std::istreambuf_iterator<char>(sj)), {});
+  EXPECT_NE(summary.find("\"eta_r\""), std::string::npos);
+  EXPECT_NE(summary.find("power_law_cutoff"), std::string::npos);  // says which physics
+  EXPECT_EQ(run("forces ld_default --json " + dir + "/f.json", out), 0) << out;
+  std::ifstream fj(dir + "/f.json");
+  const std::string forces((std::istreambuf_iterator<char>(fj)), {});
+  EXPECT_NE(forces.find("\"lubrication\""), std::string::npos);
+  EXPECT_NE(forces.find("\"repulsion\""), std::string::npos);
+  EXPECT_NE(run("forces ld_default --json /nonexistent_dir/f.json", out), 0);
   std::filesystem::remove_all(dir);
 }

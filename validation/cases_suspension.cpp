@@ -89,7 +89,7 @@ std::vector<CaseResult> case_dense_shear_stability(bool quick, const std::string
     s.gdot_star = g;
     s.strain = quick ? 0.2 : 2.0;
     s.transient = quick ? 0.1 : 0.5;
-    s.strain_per_step = quick ? 5e-4 : 2e-4;
+    s.strain_per_step = 3e-5;  // dense packings: the sweeps converge in a few passes at this step
     RunResult r;
     bool ok = true;
     std::string why;
