@@ -81,7 +81,7 @@ RunResult run_shear(const std::string& name, const ShearSpec& spec, const std::s
 std::vector<CaseResult> case_dense_shear_stability(bool quick, const std::string& out_dir) {
   const std::string name = "dense_shear_stability";
   std::vector<CaseResult> rows;
-  std::vector<double> rates = quick ? std::vector<double>{1e2, 1e4} : std::vector<double>{10, 1e3, 1e4};
+  std::vector<double> rates = quick ? std::vector<double>{10, 1e2} : std::vector<double>{10, 1e2, 1e3, 1e4};
   for (double g : rates) {
     ShearSpec s;
     s.length = quick ? 7.0 : 9.0;

@@ -125,6 +125,20 @@ bool Lubrication::contact_geometry(const Geometry& geo, const Spheres& s, IndexP
   return true;
 }
 
+bool Lubrication::wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side,
+                               Contact& k) const {
+  const double h = geo.wall_gap(s.x[i], s.radius[i], side);
+  if (!(h < p_.h_cut)) return false;
+  k.i = static_cast<std::int32_t>(i);
+  k.j = side;
+  k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
+  k.d = Vec3(0.0, 0.0, side == 0 ? s.x[i].z() : s.x[i].z() - geo.box.length.z());
+  k.h = h;
+  k.a_red = s.radius[i];
+  k.c = wall_coefficients(h, s.radius[i]);
+  return true;
+}
+
 double Lubrication::eta_factor(const Contact& k, const Vec3& v_rel) const {
   if (rheology_.newtonian()) return rheology_.eta0();
   return rheology_.eta0() * rheology_.viscosity_ratio(gap_shear_rate(k.h, k.a_red, k.n, v_rel));
@@ -134,13 +148,8 @@ double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, Ind
                                      bool wall) const {
   Contact k;
   if (wall) {
-    const int side = p.j;
-    k.h = geo.wall_gap(s.x[p.i], s.radius[p.i], side);
-    if (!(k.h < p_.h_cut)) return 0.0;
-    k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
-    k.a_red = s.radius[p.i];
-    k.c = wall_coefficients(k.h, s.radius[p.i]);
-    return eta_factor(k, s.v[p.i] - geo.walls.velocity(side)) * k.c.sq;
+    if (!wall_contact(geo, s, static_cast<std::size_t>(p.i), p.j, k)) return 0.0;
+    return eta_factor(k, s.v[p.i] - geo.walls.velocity(p.j)) * k.c.sq;
   }
   if (!contact_geometry(geo, s, p, k)) return 0.0;
   return eta_factor(k, s.v[p.i] - s.v[p.j]) * k.c.sq;
@@ -155,19 +164,9 @@ void Lubrication::prepare(const Geometry& geo, const Spheres& s,
     if (contact_geometry(geo, s, p, k)) cache_.push_back(k);
   }
   if (!(geo.walls.enabled && p_.walls)) return;
-  const double lz = geo.box.length.z();
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
-      const double h = geo.wall_gap(s.x[i], s.radius[i], side);
-      if (!(h < p_.h_cut)) continue;
-      k.i = static_cast<std::int32_t>(i);
-      k.j = side;
-      k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
-      k.d = Vec3(0.0, 0.0, side == 0 ? s.x[i].z() : s.x[i].z() - lz);
-      k.h = h;
-      k.a_red = s.radius[i];
-      k.c = wall_coefficients(h, s.radius[i]);
-      wall_cache_.push_back(k);
+      if (wall_contact(geo, s, i, side, k)) wall_cache_.push_back(k);
     }
   }
 }
@@ -200,23 +199,16 @@ void Lubrication::compute(const Geometry& geo, const Spheres& s,
     ++out.pair_count;
   }
   if (!(geo.walls.enabled && p_.walls)) return;
-  const double lz = geo.box.length.z();
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
-      const double h = geo.wall_gap(s.x[i], s.radius[i], side);
-      if (!(h < p_.h_cut)) continue;
-      k.n = Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0);
-      k.h = h;
-      k.a_red = s.radius[i];
-      k.c = wall_coefficients(h, s.radius[i]);
+      if (!wall_contact(geo, s, i, side, k)) continue;
       const Vec3 u = s.v[i] - geo.walls.velocity(side);
       const double eta = eta_factor(k, u);
       const Vec3 un = k.n.dot(u) * k.n;
       const Vec3 f = -eta * (k.c.sq * un + k.c.sh * (u - un));
       out.force[i] += f;
       out.wall_force[side] -= f;
-      const double dz = side == 0 ? s.x[i].z() : s.x[i].z() - lz;
-      out.virial += Vec3(0.0, 0.0, dz) * f.transpose();
+      out.virial += k.d * f.transpose();
       ++out.wall_count;
     }
   }

@@ -108,6 +108,7 @@ class Lubrication final : public ImplicitPairEffect {
     PairCoefficients c;
   };
   bool contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p, Contact& out) const;
+  bool wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side, Contact& k) const;
   double eta_factor(const Contact& k, const Vec3& v_rel) const;
 
   LubricationParams p_;
