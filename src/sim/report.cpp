@@ -57,7 +57,7 @@ std::vector<std::pair<std::string, std::string>> derived_rows(const Simulation& 
 
 std::string fields_text(const Simulation& sim) {
   std::string f = "x, v, radius, mass";
-  if (sim.force_field().uses_rotation() || true) f += ", omega, inertia";
+  f += ", omega, inertia";  // always held: spheres are rigid bodies
   for (const auto& e : sim.force_field().effects) f += ", force/torque/virial[" + std::string(e->type()) + "]";
   if (!sim.force_field().effects.empty()) f += ", Verlet pair list";
   return f;
