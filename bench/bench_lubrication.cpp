@@ -36,11 +36,15 @@ std::string scene_text(int n, const std::string& model) {
   const double side = std::cbrt(n * (4.0 / 3.0) * sphlub::kPi / 0.4);
   const std::string l = std::to_string(side);
   return "title = \"bench_lubrication\"\n"
-         "[box]\nlength = [" + l + ", " + l + ", " + l + "]\n"
+         "[box]\nlength = [" +
+         l + ", " + l + ", " + l +
+         "]\n"
          "periodic = [true, true, false]\n"
          "[walls]\nenabled = true\ngdot_star = 10.0\n"
          "[spheres]\nsource = \"packing\"\nphi = 0.4\nseed = 1\n"
-         "[[effects]]\ntype = \"lubrication\"\nmodel = \"" + model + "\"\n"
+         "[[effects]]\ntype = \"lubrication\"\nmodel = \"" +
+         model +
+         "\"\n"
          "[[effects]]\ntype = \"repulsion\"\n"
          "[output]\nprogress = false\n";
 }
@@ -74,8 +78,7 @@ double state_bytes(const Simulation& sim) {
 
 // Lubrication contact cache: two int32, two Vec3, two doubles, three doubles (96 bytes).
 double lub_cache_bytes(const Simulation& sim) {
-  const auto* lub =
-      dynamic_cast<const sphlub::Lubrication*>(sim.force_field().find("lubrication"));
+  const auto* lub = dynamic_cast<const sphlub::Lubrication*>(sim.force_field().find("lubrication"));
   if (!lub) return 0.0;
   constexpr double kContact = 2 * 4 + 2 * 3 * 8 + 2 * 8 + 3 * 8;
   return kContact * static_cast<double>(lub->prepared_pairs() + lub->prepared_walls());
@@ -101,17 +104,16 @@ void BM_ForcePass(benchmark::State& state, const std::string& model) {
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["pairs/s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
-  state.counters["s_per_sphere_step"] = benchmark::Counter(
-      static_cast<double>(n),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_sphere_step"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
   state.counters["bytes_per_sphere"] = state_bytes(sim) / static_cast<double>(n);
 }
 
 void BM_SplittingStep(benchmark::State& state, const std::string& model) {
   Simulation& sim = configuration(static_cast<int>(state.range(0)), model);
   const auto n = static_cast<int64_t>(sim.spheres().size());
-  const auto* lub =
-      dynamic_cast<const sphlub::Lubrication*>(sim.force_field().find("lubrication"));
+  const auto* lub = dynamic_cast<const sphlub::Lubrication*>(sim.force_field().find("lubrication"));
   // Let the adaptive sweep count settle before timing (first time only).
   static std::map<std::pair<int, std::string>, bool> warmed;
   if (!warmed[{static_cast<int>(state.range(0)), model}]) {
@@ -128,12 +130,13 @@ void BM_SplittingStep(benchmark::State& state, const std::string& model) {
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["pairs/s"] = benchmark::Counter(pairs, benchmark::Counter::kIsRate);
-  state.counters["sweeps_per_step"] = benchmark::Counter(sweeps, benchmark::Counter::kAvgIterations);
+  state.counters["sweeps_per_step"] =
+      benchmark::Counter(sweeps, benchmark::Counter::kAvgIterations);
   state.counters["substeps_per_step"] =
       benchmark::Counter(substeps, benchmark::Counter::kAvgIterations);
-  state.counters["s_per_sphere_step"] = benchmark::Counter(
-      static_cast<double>(n),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_sphere_step"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
   memory_counters(state, sim);
 }
 
@@ -159,9 +162,10 @@ void apply_sizes(benchmark::internal::Benchmark* b) {
 
 const bool kRegistered = [] {
   for (const std::string model : {"squeeze", "ball_melrose"}) {
-    apply_sizes(benchmark::RegisterBenchmark(("BM_ForcePass/" + model).c_str(), BM_ForcePass, model));
     apply_sizes(
-        benchmark::RegisterBenchmark(("BM_SplittingStep/" + model).c_str(), BM_SplittingStep, model));
+        benchmark::RegisterBenchmark(("BM_ForcePass/" + model).c_str(), BM_ForcePass, model));
+    apply_sizes(benchmark::RegisterBenchmark(("BM_SplittingStep/" + model).c_str(),
+                                             BM_SplittingStep, model));
   }
   apply_sizes(benchmark::RegisterBenchmark("BM_NeighborUpdate", BM_NeighborUpdate));
   return true;

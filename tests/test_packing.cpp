@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -90,10 +89,10 @@ TEST_P(PackingPhi, ReachesPhiWithGaps) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PhiAndWalls, PackingPhi,
-                         ::testing::Combine(::testing::Values(0.3, 0.45, 0.55),
-                                            ::testing::Bool()),
+                         ::testing::Combine(::testing::Values(0.3, 0.45, 0.55), ::testing::Bool()),
                          [](const auto& info) {
-                           const int phi100 = static_cast<int>(std::lround(std::get<0>(info.param) * 100));
+                           const int phi100 =
+                               static_cast<int>(std::lround(std::get<0>(info.param) * 100));
                            return "phi" + std::to_string(phi100) +
                                   (std::get<1>(info.param) ? "_walls" : "_periodic");
                          });
@@ -140,9 +139,9 @@ TEST(Packing, DeterministicForSeedAndSeedsDiffer) {
   EXPECT_GT(differ, a.x.size() * 9 / 10);
 }
 
-TEST(Packing, LargeSystemFast) {
-  // N = 10^4 at phi = 0.4 (periodic and walls) and N = 500 at 0.55: timings printed for the
-  // record; the bound only catches a hang or a gross regression on a loaded machine.
+TEST(Packing, LargeSystems) {
+  // N = 10^4 at phi = 0.4 (periodic and walls) and N = 500 at 0.55 pack without overlap; the
+  // iteration budget inside generate_packing bounds the work (speed is measured in bench/).
   struct Case {
     int n;
     double phi;
@@ -151,12 +150,7 @@ TEST(Packing, LargeSystemFast) {
   for (const Case c : {Case{500, 0.55, false}, Case{500, 0.55, true}, Case{10000, 0.4, false},
                        Case{10000, 0.4, true}}) {
     const Box box = box_for(c.n, c.phi, 1.0, c.walls);
-    const auto t0 = std::chrono::steady_clock::now();
     const PackingResult r = generate_packing(box, c.walls, c.n, 1.0, 0.0, 1);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("[ timing   ] N=%d phi=%.2f %s: %.3f s, %d iterations, min gap %.3g\n", c.n, c.phi,
-                c.walls ? "walls" : "periodic", dt, r.iterations, r.min_gap);
-    EXPECT_LT(dt, 20.0);
     if (c.n <= 500) {
       check_packing(box, c.walls, c.n, 1.0, 0.0, r);
     } else {
@@ -185,7 +179,8 @@ TEST(Packing, RejectsBadInput) {
   // phi above 0.55.
   {
     const Box b6 = box_for(400, 0.6, 1.0, false);
-    const std::string m = packing_error_message([&] { generate_packing(b6, false, 400, 1.0, 0.0, 1); });
+    const std::string m =
+        packing_error_message([&] { generate_packing(b6, false, 400, 1.0, 0.0, 1); });
     EXPECT_NE(m.find("cannot be packed"), std::string::npos) << m;
     EXPECT_NE(m.find("0 < phi <= 0.55"), std::string::npos) << m;
   }
@@ -194,23 +189,28 @@ TEST(Packing, RejectsBadInput) {
     const Box b = box_for(400, 0.55 * (1.0 + 1e-13), 1.0, false);
     EXPECT_NO_THROW(generate_packing(b, false, 400, 1.0, 0.0, 1));
   }
-  EXPECT_NE(packing_error_message([&] { generate_packing(box, false, 0, 1.0, 0.0, 1); }).find("n >= 1"),
-            std::string::npos);
-  EXPECT_NE(packing_error_message([&] { generate_packing(box, false, -3, 1.0, 0.0, 1); }).find("n >= 1"),
-            std::string::npos);
+  EXPECT_NE(
+      packing_error_message([&] { generate_packing(box, false, 0, 1.0, 0.0, 1); }).find("n >= 1"),
+      std::string::npos);
+  EXPECT_NE(
+      packing_error_message([&] { generate_packing(box, false, -3, 1.0, 0.0, 1); }).find("n >= 1"),
+      std::string::npos);
   for (const double bad_r : {0.0, -1.0, std::nan("")}) {
-    const std::string m = packing_error_message([&] { generate_packing(box, false, 10, bad_r, 0.0, 1); });
+    const std::string m =
+        packing_error_message([&] { generate_packing(box, false, 10, bad_r, 0.0, 1); });
     EXPECT_NE(m.find("radius"), std::string::npos) << m;
   }
   for (const double bad_g : {-0.1, std::nan("")}) {
-    const std::string m = packing_error_message([&] { generate_packing(box, false, 10, 1.0, bad_g, 1); });
+    const std::string m =
+        packing_error_message([&] { generate_packing(box, false, 10, 1.0, bad_g, 1); });
     EXPECT_NE(m.find("min_gap"), std::string::npos) << m;
   }
   // Periodic length below 2 (2 radius + min_gap) = 4.2: says which axis and why.
   {
     Box small;
     small.length = Vec3(20.0, 4.1, 20.0);
-    const std::string m = packing_error_message([&] { generate_packing(small, false, 2, 1.0, 0.1, 1); });
+    const std::string m =
+        packing_error_message([&] { generate_packing(small, false, 2, 1.0, 0.1, 1); });
     EXPECT_NE(m.find("L_y"), std::string::npos) << m;
     EXPECT_NE(m.find("two images"), std::string::npos) << m;
     small.length = Vec3(20.0, 4.2, 20.0);
@@ -220,20 +220,20 @@ TEST(Packing, RejectsBadInput) {
   {
     Box slab;
     slab.length = Vec3(20.0, 20.0, 2.1);
-    const std::string m = packing_error_message([&] { generate_packing(slab, true, 2, 1.0, 0.1, 1); });
+    const std::string m =
+        packing_error_message([&] { generate_packing(slab, true, 2, 1.0, 0.1, 1); });
     EXPECT_NE(m.find("L_z"), std::string::npos) << m;
   }
   // Non-convergence: phi = 0.55 but min_gap 0.3 makes the effective phi ~0.84, beyond any
   // random packing. Must throw (bounded iterations), not hang.
   {
     const Box b = box_for(60, 0.55, 1.0, false);
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::string m = packing_error_message([&] { generate_packing(b, false, 60, 1.0, 0.3, 1); });
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string m =
+        packing_error_message([&] { generate_packing(b, false, 60, 1.0, 0.3, 1); });
     EXPECT_TRUE(m.find("jammed") != std::string::npos ||
-                m.find("did not converge") != std::string::npos) << m;
+                m.find("did not converge") != std::string::npos)
+        << m;
     EXPECT_NE(m.find("lower phi or min_gap"), std::string::npos) << m;
-    EXPECT_LT(dt, 10.0);
   }
 }
 
@@ -316,7 +316,8 @@ TEST(FindOverlaps, TinyPeriodicBoxAndEdgeCases) {
   // Touching exactly is not an overlap at tolerance 0; coincident centres are.
   Box big;
   big.length = Vec3(50.0, 50.0, 50.0);
-  const std::vector<Vec3> xt{Vec3(10, 10, 10), Vec3(12, 10, 10), Vec3(30, 30, 30), Vec3(30, 30, 30)};
+  const std::vector<Vec3> xt{Vec3(10, 10, 10), Vec3(12, 10, 10), Vec3(30, 30, 30),
+                             Vec3(30, 30, 30)};
   const auto o = find_overlaps(big, xt, std::vector<double>(4, 1.0), 0.0);
   ASSERT_EQ(o.size(), 1u);
   EXPECT_EQ(o[0].first, (IndexPair{2, 3}));

@@ -167,7 +167,7 @@ std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_
   // (b) thinning: gdot_c*/gdot* = 10, m = 0.35 at phi = 0.4 lowers eta_r by > 3 standard errors
   ShearSpec n2;
   n2.length = quick ? 10.0 : 12.0;
-  n2.strain = quick ? 2.0 : 5.0;
+  n2.strain = quick ? 4.5 : 8.0;
   n2.transient = quick ? 0.5 : 1.0;
   ShearSpec t2 = n2;
   t2.rheology = "power_law_cutoff";

@@ -48,4 +48,19 @@ struct Spheres {
   }
 };
 
+// Total linear momentum (m a F0/(eta0 a^2)) and kinetic energy, translational plus rotational
+// (F0 a).
+inline Vec3 total_momentum(const Spheres& s) {
+  Vec3 p = Vec3::Zero();
+  for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.v[i];
+  return p;
+}
+inline double kinetic_energy(const Spheres& s) {
+  double e = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    e += 0.5 * s.mass[i] * s.v[i].squaredNorm() + 0.5 * s.inertia[i] * s.omega[i].squaredNorm();
+  }
+  return e;
+}
+
 }  // namespace sphlub

@@ -11,10 +11,14 @@ namespace sphlub {
 namespace {
 
 // ln(1/xi) clamped at zero: a log term never turns into anti-damping.
-double log_inv(double xi) { return std::max(0.0, -std::log(xi)); }
+double log_inv(double xi) {
+  return std::max(0.0, -std::log(xi));
+}
 
 // Jeffrey-Onishi shear (Y^A_11) coefficient of ln(1/xi), l = a_j / a_i.
-double shear_g(double l) { return (4.0 / 15.0) * l * (2.0 + l + 2.0 * l * l) / std::pow(1.0 + l, 3); }
+double shear_g(double l) {
+  return (4.0 / 15.0) * l * (2.0 + l + 2.0 * l * l) / std::pow(1.0 + l, 3);
+}
 
 // Skew matrix S with S x = n x x.
 Mat3 cross_matrix(const Vec3& n) {
@@ -145,7 +149,7 @@ double Lubrication::eta_factor(const Contact& k, const Vec3& v_rel) const {
 }
 
 double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
-                                     bool wall) const {
+                                      bool wall) const {
   Contact k;
   if (wall) {
     if (!wall_contact(geo, s, static_cast<std::size_t>(p.i), p.j, k)) return 0.0;
@@ -181,9 +185,9 @@ void Lubrication::compute(const Geometry& geo, const Spheres& s,
     const Vec3 v_ij = s.v[i] - s.v[j];
     const double eta = eta_factor(k, v_ij);
     // relative surface velocity at the point of closest approach
-    const Vec3 u = rot ? Vec3(v_ij + s.radius[i] * k.n.cross(s.omega[i]) +
-                              s.radius[j] * k.n.cross(s.omega[j]))
-                       : v_ij;
+    const Vec3 u =
+        rot ? Vec3(v_ij + s.radius[i] * k.n.cross(s.omega[i]) + s.radius[j] * k.n.cross(s.omega[j]))
+            : v_ij;
     const Vec3 un = k.n.dot(u) * k.n;
     const Vec3 f = -eta * (k.c.sq * un + k.c.sh * (u - un));
     out.force[i] += f;
@@ -256,7 +260,8 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
     const double Ii = s.inertia[i], Ij = s.inertia[j];
     // C = [[1, a_i S, -1, a_j S], [0, P, 0, -P]]; G = C M^-1 C^T in 3x3 blocks (S S^T = P)
     Mat6 G;
-    G.topLeftCorner<3, 3>() = (1.0 / mi + 1.0 / mj) * Mat3::Identity() + (ai * ai / Ii + aj * aj / Ij) * proj;
+    G.topLeftCorner<3, 3>() =
+        (1.0 / mi + 1.0 / mj) * Mat3::Identity() + (ai * ai / Ii + aj * aj / Ij) * proj;
     G.topRightCorner<3, 3>() = (ai / Ii - aj / Ij) * S * proj;
     G.bottomLeftCorner<3, 3>() = G.topRightCorner<3, 3>().transpose();
     G.bottomRightCorner<3, 3>() = (1.0 / Ii + 1.0 / Ij) * proj;
@@ -272,7 +277,7 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
     const Vec6 y = K.partialPivLu().solve(he * (D * CU));
     // U' - U = -M^-1 C^T y
     const Vec3 yu = y.head<3>(), yp = y.tail<3>();
-    const Vec3 Ji = -yu;                                // impulse on i (and +yu on j)
+    const Vec3 Ji = -yu;                                       // impulse on i (and +yu on j)
     const Vec3 Li = -(ai * (S.transpose() * yu) + proj * yp);  // angular impulse on i
     const Vec3 Lj = -(aj * (S.transpose() * yu) - proj * yp);
     s.v[i] += Ji / mi;

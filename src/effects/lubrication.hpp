@@ -11,17 +11,17 @@
 // l = a_j/a_i, xi = 2h/(a_i+a_j) (Jeffrey & Onishi, JFM 139, 261 (1984)); for unequal spheres the
 // shear coefficient is symmetrised (mean of i->j and j->i) and the pump term uses a = 2 a_i a_j /
 // (a_i+a_j). Equal spheres: 1/(4 xi), 9/40, 1/6, 3/160 exactly.
-// u = (v_i + w_i x (-a_i n)) - (v_j + w_j x (a_j n)) is the relative surface velocity at the point of
-// closest approach, n = (x_i - x_j)/r, h = r - a_i - a_j floored at h_min.
-// Sphere-wall (the wall a sphere of infinite radius, Cox & Brenner 1967; Goldman, Cox & Brenner
-// 1967): normal 6 pi eta a [a/h (+ (1/5) ln(a/h) for the log models)], tangential (ball_melrose)
-// 6 pi eta a (8/15) ln(a/h), on the centre velocity relative to the wall.
-// Forms: "full" (coefficients as above for h < h_cut; lubrication dynamics) and "correction"
-// (value at the cut-off subtracted: c(h) - c(h_cut) for the normal terms, c(h) - c(h_cut/4) below
-// h_cut/4 for the tangential and pump terms; physics.md 3.2, used with an SPH fluid).
-// Log terms are clamped at zero so no coefficient is negative (needs h_cut < a in "full").
-// Non-Newtonian solvent: every coefficient of a pair is scaled by eta(gdot_loc)/eta0 with
-// gdot_loc = (9/8)(V/h) sqrt(3a'/(2h)), a' = a_i a_j/(a_i+a_j) (a for a wall), V = |n.v_ij|
+// u = (v_i + w_i x (-a_i n)) - (v_j + w_j x (a_j n)) is the relative surface velocity at the point
+// of closest approach, n = (x_i - x_j)/r, h = r - a_i - a_j floored at h_min. Sphere-wall (the wall
+// a sphere of infinite radius, Cox & Brenner 1967; Goldman, Cox & Brenner 1967): normal 6 pi eta a
+// [a/h (+ (1/5) ln(a/h) for the log models)], tangential (ball_melrose) 6 pi eta a (8/15) ln(a/h),
+// on the centre velocity relative to the wall. Forms: "full" (coefficients as above for h < h_cut;
+// lubrication dynamics) and "correction" (value at the cut-off subtracted: c(h) - c(h_cut) for the
+// normal terms, c(h) - c(h_cut/4) below h_cut/4 for the tangential and pump terms; physics.md 3.2,
+// used with an SPH fluid). Log terms are clamped at zero so no coefficient is negative (needs h_cut
+// < a in "full"). Non-Newtonian solvent: every coefficient of a pair is scaled by
+// eta(gdot_loc)/eta0 with gdot_loc = (9/8)(V/h) sqrt(3a'/(2h)), a' = a_i a_j/(a_i+a_j) (a for a
+// wall), V = |n.v_ij|
 // ("normal", Decision 3) or |v_ij| ("full"), evaluated with the pre-update velocity (Decision 5).
 // Units: eta in eta0, lengths in a, forces in F0.
 #pragma once
@@ -101,14 +101,15 @@ class Lubrication final : public ImplicitPairEffect {
   // Geometry of one interacting pair (or sphere-wall contact, j = side) for the current positions.
   struct Contact {
     std::int32_t i, j;
-    Vec3 n;       // unit vector from j to i (from the wall into the sphere)
-    Vec3 d;       // x_i - x_j (minimum image), or (0, 0, z_i - z_wall)
-    double h;     // surface gap, un-floored
-    double a_red; // a' = a_i a_j / (a_i + a_j), or a_i for a wall
+    Vec3 n;        // unit vector from j to i (from the wall into the sphere)
+    Vec3 d;        // x_i - x_j (minimum image), or (0, 0, z_i - z_wall)
+    double h;      // surface gap, un-floored
+    double a_red;  // a' = a_i a_j / (a_i + a_j), or a_i for a wall
     PairCoefficients c;
   };
   bool contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p, Contact& out) const;
-  bool wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side, Contact& k) const;
+  bool wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side,
+                    Contact& k) const;
   double eta_factor(const Contact& k, const Vec3& v_rel) const;
 
   LubricationParams p_;

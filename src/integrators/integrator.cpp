@@ -1,8 +1,9 @@
 #include "integrators/integrator.hpp"
 
+#include <fmt/format.h>
 #include <cmath>
 #include <limits>
-#include <fmt/format.h>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -19,13 +20,6 @@ double sq_diff(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double s = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]).squaredNorm();
   return s;
-}
-
-double kinetic(const Spheres& s) {
-  double e = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    e += 0.5 * s.mass[i] * s.v[i].squaredNorm() + 0.5 * s.inertia[i] * s.omega[i].squaredNorm();
-  return e;
 }
 
 // Adds w times component b into a.
@@ -45,9 +39,9 @@ void check_state(const Geometry& geo, const Spheres& s) {
       throw SimulationError(fmt::format("sphere {} has a non-finite position or velocity", i));
     }
     if (geo.walls.enabled && (s.x[i].z() < 0.0 || s.x[i].z() > geo.box.length.z())) {
-      throw SimulationError(fmt::format(
-          "sphere {} left the channel (z = {:.6g}, walls at 0 and {:.6g})", i, s.x[i].z(),
-          geo.box.length.z()));
+      throw SimulationError(
+          fmt::format("sphere {} left the channel (z = {:.6g}, walls at 0 and {:.6g})", i,
+                      s.x[i].z(), geo.box.length.z()));
     }
   }
 }
@@ -93,73 +87,92 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
         s.omega[i] += (dt_sub / s.inertia[i]) * kick_t_[i];
       }
     }
-    const double e_before = kinetic(s);
+    const double e_before = kinetic_energy(s);
     for (std::size_t k = 0; k < ff.effects.size(); ++k) {
       if (!ff.effects[k]->implicit()) continue;
       static_cast<const ImplicitPairEffect&>(*ff.effects[k]).sweep(geo, s, dt_sub, dt, scratch_[k]);
     }
-    if (e_before > 0.0) energy_gain_ = std::max(energy_gain_, (kinetic(s) - e_before) / e_before);
+    if (e_before > 0.0) energy_gain_ = std::max(energy_gain_, (kinetic_energy(s) - e_before) / e_before);
   }
   return n;
 }
 
-double Integrator::substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
-                                 const std::vector<IndexPair>& pairs) const {
-  // For each pair within a conservative effect's range: with stiffness k, normal resistance zeta
-  // and reduced mass m_r, the kick-implicit-drift update of the gap is stable for
-  // h^2 k / (m_r + h zeta) < 4; we keep it below c^2 (c = substep_safety), i.e.
-  // h = [c^2 zeta + sqrt(c^4 zeta^2 + 4 c^2 k m_r)] / (2k): c sqrt(m_r/k) when inertia dominates,
-  // c^2 zeta / k when the lubrication damping does.
-  double cons_cut = 0.0, any_cut = 0.0;
-  for (const auto& e : ff.effects) {
-    if (!e->implicit()) cons_cut = std::max(cons_cut, e->gap_cutoff());
-    any_cut = std::max(any_cut, e->gap_cutoff());
-  }
-  const double c2 = p_.substep_safety * p_.substep_safety;
-  // a pair may close at most this fraction of its gap in one sub-step (with the approach
-  // velocity after the implicit damping, |v_n| / (1 + h zeta/m_r)): keeps large steps from
-  // jumping over the near field
-  const double cgap = 0.25 * p_.substep_safety;
-  double h_min = std::numeric_limits<double>::infinity();
-  auto consider = [&](double gap, double m_r, double v_close, IndexPair p, bool wall) {
-    double k = 0.0, zeta = 0.0;
-    for (const auto& e : ff.effects) {
-      if (e->implicit()) {
-        zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, p, wall);
-      } else if (gap < e->gap_cutoff()) {
-        k += e->pair_stiffness(gap);
-      }
-    }
-    if (k > 0.0) {
-      h_min = std::min(h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * m_r)) / (2.0 * k));
-    }
-    const double g = std::max(gap, 1e-8);
-    const double excess = v_close - cgap * g * zeta / m_r;
-    if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
-  };
+// Calls f(gap, m_r, v_close, pair, wall) for every sphere pair and sphere-wall contact with
+// surface gap below `cut`; v_close > 0 when the gap is closing.
+template <class F>
+void for_each_contact(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
+                      double cut, F&& f) {
   for (const IndexPair& p : pairs) {
     const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
     const double r = d.norm();
     const double gap = r - s.radius[p.i] - s.radius[p.j];
-    if (!(gap < any_cut) || r == 0.0) continue;
-    const double v_close = -(s.v[p.i] - s.v[p.j]).dot(d) / r;
-    consider(gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), v_close, p, false);
+    if (!(gap < cut) || r == 0.0) continue;
+    f(gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]),
+      -(s.v[p.i] - s.v[p.j]).dot(d) / r, p, false);
   }
-  if (geo.walls.enabled) {
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      for (int side = 0; side < 2; ++side) {
-        const double gap = geo.wall_gap(s.x[i], s.radius[i], side);
-        if (!(gap < any_cut)) continue;
-        const double v_close = side == 0 ? -s.v[i].z() : s.v[i].z();
-        consider(gap, s.mass[i], v_close, IndexPair{static_cast<std::int32_t>(i), side}, true);
-      }
+  if (!geo.walls.enabled) return;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    for (int side = 0; side < 2; ++side) {
+      const double gap = geo.wall_gap(s.x[i], s.radius[i], side);
+      if (!(gap < cut)) continue;
+      f(gap, s.mass[i], side == 0 ? -s.v[i].z() : s.v[i].z(),
+        IndexPair{static_cast<std::int32_t>(i), side}, true);
     }
   }
+}
+
+double Integrator::gap_fraction() const {
+  return 0.25 * p_.substep_safety;
+}
+
+double Integrator::substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
+                                 const std::vector<IndexPair>& pairs) const {
+  // Stiffness: with stiffness k, normal resistance zeta and reduced mass m_r, the
+  // kick-implicit-drift update of a gap is stable for h^2 k / (m_r + h zeta) < 4; we keep it
+  // below c^2 (c = substep_safety): h = [c^2 zeta + sqrt(c^4 zeta^2 + 4 c^2 k m_r)] / (2k), i.e.
+  // c sqrt(m_r/k) when inertia dominates, c^2 zeta / k when the lubrication damping does.
+  // Gap closing: a pair may close at most gap_fraction() of its gap in one sub-step, estimated
+  // with the approach velocity after the implicit damping, v_n / (1 + h zeta/m_r); the drift
+  // checks it again with the actual post-sweep velocities.
+  const double c2 = p_.substep_safety * p_.substep_safety;
+  const double cgap = gap_fraction();
+  double h_min = std::numeric_limits<double>::infinity();
+  for_each_contact(
+      geo, s, pairs, ff.max_gap_cutoff(),
+      [&](double gap, double m_r, double v_close, IndexPair p, bool wall) {
+        double k = 0.0, zeta = 0.0;
+        for (const auto& e : ff.effects) {
+          if (e->implicit()) {
+            zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, p, wall);
+          } else if (gap < e->gap_cutoff()) {
+            k += e->pair_stiffness(gap);
+          }
+        }
+        if (k > 0.0) {
+          h_min =
+              std::min(h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * m_r)) /
+                                  (2.0 * k));
+        }
+        const double g = std::max(gap, 1e-8);
+        const double excess = v_close - cgap * g * zeta / m_r;
+        if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
+      });
   return h_min;
 }
 
+double Integrator::drift_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
+                               const std::vector<IndexPair>& pairs) const {
+  const double cgap = gap_fraction();
+  double h_max = std::numeric_limits<double>::infinity();
+  for_each_contact(geo, s, pairs, ff.max_gap_cutoff(),
+                   [&](double gap, double, double v_close, IndexPair, bool) {
+                     if (gap > 0.0 && v_close > 0.0) h_max = std::min(h_max, cgap * gap / v_close);
+                   });
+  return h_max;
+}
+
 void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h,
-                                 double weight, std::vector<ForceComponent>& mean, StepStats& st) {
+                                 StepStats& st) {
   const bool rot = ff.uses_rotation();
   for (auto& e : ff.effects) {
     if (!e->implicit()) continue;
@@ -172,16 +185,38 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   st.sweeps += run_sweeps(geo, s, ff, h, nsw, v0_, w0_);
   v1_ = s.v;
   w1_ = s.omega;
-  best_ = scratch_;
-  auto rel_change = [&]() {
-    double num = sq_diff(s.v, v1_), den = sq_norm(v1_);
-    if (rot) {
-      num += sq_diff(s.omega, w1_);
-      den += sq_norm(w1_);
-    }
+  std::swap(best_, scratch_);
+  // Convergence is judged on what the sweeps decide: the normal relative velocities of the
+  // interacting pairs (and sphere-wall contacts). A global L2 norm of the sphere velocities is
+  // dominated by the imposed shear flow and hides errors in the approach velocities that set
+  // the gaps.
+  const double cut = ff.max_gap_cutoff();
+  auto normal_rates = [&](const std::vector<Vec3>& v, std::vector<double>& out) {
+    out.clear();
+    for_each_contact(geo, s, *pairs_, cut, [&](double, double, double, IndexPair p, bool wall) {
+      if (wall) {
+        out.push_back(v[p.i].z());
+      } else {
+        const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+        out.push_back((v[p.i] - v[p.j]).dot(d) / d.norm());
+      }
+    });
+  };
+  auto rel = [](double num, double den) {
     if (den == 0.0) return num == 0.0 ? 0.0 : 1.0;
     return std::sqrt(num / den);
   };
+  auto rel_change = [&]() {
+    normal_rates(s.v, vn_new_);
+    double num = 0.0, den = 0.0;
+    for (std::size_t q = 0; q < vn_new_.size(); ++q) {
+      num += (vn_new_[q] - vn_ref_[q]) * (vn_new_[q] - vn_ref_[q]);
+      den += vn_ref_[q] * vn_ref_[q];
+    }
+    const double err_n = rel(num, den);
+    return rot ? std::max(err_n, rel(sq_diff(s.omega, w1_), sq_norm(w1_))) : err_n;
+  };
+  normal_rates(v1_, vn_ref_);
   bool decreased = false;
   if (nsw > 1) {
     st.sweeps += run_sweeps(geo, s, ff, h, nsw / 2, v0_, w0_);
@@ -194,7 +229,8 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
       st.sweep_error = rel_change();
       v1_ = s.v;
       w1_ = s.omega;
-      best_ = scratch_;
+      vn_ref_.swap(vn_new_);
+      std::swap(best_, scratch_);
       nsw *= 2;
       if (st.sweep_error <= p_.sweep_tol) break;
     }
@@ -203,12 +239,6 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   s.omega = w1_;
   n_sweep_ = decreased ? nsw / 2 : nsw;
   st.implicit_energy_gain = std::max(st.implicit_energy_gain, energy_gain_);
-  for (std::size_t k = 0; k < ff.effects.size(); ++k) {
-    if (!ff.effects[k]->implicit()) continue;
-    add_scaled(mean[k], best_[k], weight);
-    mean[k].pair_count = best_[k].pair_count;
-    mean[k].wall_count = best_[k].wall_count;
-  }
 }
 
 StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField& ff,
@@ -216,7 +246,8 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
   // Per sub-step h: N_sweep sweeps of h/N_sweep, each = kick by the conservative forces
   //   F(x) (held over the sub-step) + one pairwise implicit pass, so that a pair driven by a
   //   force relaxes to F/zeta in the overdamped limit; then drift x += h v and forces at the new
-  //   positions.
+  //   positions. A sub-step whose post-sweep velocities would close a gap by more than
+  //   gap_fraction() is redone with the h they allow.
   StepStats st;
   const std::size_t n = s.size();
   std::vector<std::size_t> cons;
@@ -230,52 +261,69 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       ff.effects[k]->compute(geo, s, nl.pairs(), cons_now_[k]);
     }
   };
-  if (!cons.empty() && (!have_conservative_forces_ || cons_now_.size() != ff.effects.size() ||
-                        cons_now_[cons.front()].force.size() != n)) {
+  if (!cons.empty() &&
+      (cons_now_.size() != ff.effects.size() || cons_now_[cons.front()].force.size() != n)) {
     eval_cons();
-    have_conservative_forces_ = true;
   }
   std::vector<ForceComponent> mean(ff.effects.size());
   for (std::size_t k = 0; k < ff.effects.size(); ++k) {
     mean[k].name = std::string(ff.effects[k]->type());
     mean[k].reset(n);
   }
+  kick_f_.assign(cons.empty() ? 0 : n, Vec3::Zero());
+  kick_t_.assign(cons.empty() ? 0 : n, Vec3::Zero());
+  pairs_ = &nl.pairs();
   // sub-steps chosen afresh from the current state before each one (the gaps change inside dt)
   double t = 0.0;
   long nsub = 0;
   while (t < dt * (1.0 - 1e-12)) {
     const double remaining = dt - t;
-    const long left = p_.max_substeps - nsub;
-    double h = std::min(remaining, substep_limit(geo, s, ff, nl.pairs()));
-    if (left <= 1 || h < remaining / static_cast<double>(left)) {
-      if (h < remaining / static_cast<double>(std::max(1L, left))) st.substeps_capped = true;
-      h = std::max(h, remaining / static_cast<double>(std::max(1L, left)));
-    }
-    if (remaining - h < 1e-9 * dt) h = remaining;
-    const double weight = h / dt;
-    ++nsub;
-    t += h;
-    for (std::size_t k : cons) {
-      add_scaled(mean[k], cons_now_[k], weight);
-      mean[k].pair_count = cons_now_[k].pair_count;
-      mean[k].wall_count = cons_now_[k].wall_count;
-    }
-    kick_f_.assign(cons.empty() ? 0 : n, Vec3::Zero());
-    kick_t_.assign(cons.empty() ? 0 : n, Vec3::Zero());
+    const long left = std::max(1L, p_.max_substeps - nsub);
+    const double h_floor =
+        remaining / static_cast<double>(left);  // never more sub-steps than allowed
+    auto clamp = [&](double h) {
+      if (h < h_floor) {
+        st.substeps_capped = true;
+        h = h_floor;
+      }
+      return remaining - h < 1e-9 * dt ? remaining : std::min(h, remaining);
+    };
+    double h = clamp(substep_limit(geo, s, ff, nl.pairs()));
     for (std::size_t i = 0; i < kick_f_.size(); ++i) {
+      kick_f_[i].setZero();
+      kick_t_[i].setZero();
       for (std::size_t k : cons) {
         kick_f_[i] += cons_now_[k].force[i];
         kick_t_[i] += cons_now_[k].torque[i];
       }
     }
     if (ff.has_implicit()) {
-      pairs_ = &nl.pairs();
-      implicit_update(geo, s, ff, h, weight, mean, st);
+      v_start_ = s.v;
+      w_start_ = s.omega;
+      // each retry shrinks h by at least 10 %, down to h_floor at most: the loop ends
+      for (;;) {
+        implicit_update(geo, s, ff, h, st);
+        const double h_ok = drift_limit(geo, s, ff, nl.pairs());
+        if (h <= h_ok || h <= h_floor) break;
+        s.v = v_start_;
+        s.omega = w_start_;
+        h = clamp(0.9 * h_ok);
+        ++st.rejected;
+      }
     } else {
       for (std::size_t i = 0; i < kick_f_.size(); ++i) {
         s.v[i] += (h / s.mass[i]) * kick_f_[i];
         s.omega[i] += (h / s.inertia[i]) * kick_t_[i];
       }
+    }
+    const double weight = h / dt;
+    ++nsub;
+    t += h;
+    for (std::size_t k = 0; k < ff.effects.size(); ++k) {
+      const ForceComponent& c = ff.effects[k]->implicit() ? best_[k] : cons_now_[k];
+      add_scaled(mean[k], c, weight);
+      mean[k].pair_count = c.pair_count;
+      mean[k].wall_count = c.wall_count;
     }
     for (std::size_t i = 0; i < n; ++i) s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i]);
     if (!cons.empty()) eval_cons();
@@ -286,8 +334,8 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
   return st;
 }
 
-StepStats Integrator::step_explicit(const Geometry& geo, Spheres& s, ForceField& ff,
-                                    VerletList& nl, double dt) {
+StepStats Integrator::step_explicit(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
+                                    double dt) {
   StepStats st;
   evaluate_all(geo, s, ff, nl.pairs());
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -53,10 +53,11 @@ struct IntegratorParams {
 };
 
 struct StepStats {
-  long sweeps = 0;          // implicit sweeps used this step
-  long substeps = 1;        // repulsion sub-steps this step
-  double sweep_error = 0.0; // last relative velocity change estimate
+  long sweeps = 0;           // implicit sweeps used this step
+  long substeps = 1;         // repulsion sub-steps this step
+  double sweep_error = 0.0;  // last relative velocity change estimate
   bool substeps_capped = false;
+  long rejected = 0;  // sub-steps redone because the post-sweep velocities closed a gap too far
   // Largest relative change of the total kinetic energy over one pairwise implicit pass (the
   // explicit kick excluded); <= 0 since each pair update contracts relative velocities and
   // conserves the pair's momentum.
@@ -83,19 +84,24 @@ class Integrator {
                           double dt);
   double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
                        const std::vector<IndexPair>& pairs) const;
-  void implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h, double weight,
-                       std::vector<ForceComponent>& mean, StepStats& st);
+  // Largest sub-step the current (post-sweep) velocities allow without closing any gap by
+  // more than gap_fraction() of itself.
+  double drift_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
+                     const std::vector<IndexPair>& pairs) const;
+  double gap_fraction() const;
+  // Adaptive sweeps over one sub-step h; the components of the accepted run are left in best_.
+  void implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h, StepStats& st);
   long run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, double dt, long n,
                   const std::vector<Vec3>& v0, const std::vector<Vec3>& w0);
 
   IntegratorParams p_;
   long n_sweep_ = 1;
-  bool have_conservative_forces_ = false;
   std::vector<ForceComponent> cons_now_;  // conservative forces at the current positions
-  std::vector<Vec3> v0_, w0_, v1_, w1_;
+  std::vector<Vec3> v0_, w0_, v1_, w1_, v_start_, w_start_;
+  std::vector<double> vn_ref_, vn_new_;  // pair normal relative velocities for the sweep test
   std::vector<ForceComponent> scratch_, best_;
   const std::vector<IndexPair>* pairs_ = nullptr;
-  double energy_gain_ = -1.0;  // largest relative KE change of one pairwise pass
+  double energy_gain_ = -1.0;          // largest relative KE change of one pairwise pass
   std::vector<Vec3> kick_f_, kick_t_;  // conservative force and torque held over a sub-step
 };
 

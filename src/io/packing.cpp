@@ -19,11 +19,17 @@ namespace {
 
 // Uniform in [0, 1) from the top 53 bits: the same on every platform, unlike
 // std::uniform_real_distribution whose algorithm is implementation-defined.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 
-double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+double sphere_volume(double r) {
+  return 4.0 / 3.0 * kPi * r * r * r;
+}
 
-const char* axis_name(int k) { return k == 0 ? "x" : (k == 1 ? "y" : "z"); }
+const char* axis_name(int k) {
+  return k == 0 ? "x" : (k == 1 ? "y" : "z");
+}
 
 // Uniform grid of cells at least `min_width` wide over a region, items counting-sorted by cell.
 // Two items closer than min_width (minimum image in periodic directions) lie in the same or in
@@ -139,7 +145,8 @@ double volume_fraction(const Box& box, bool /*walls_z*/, int n, double radius) {
 
 int sphere_count_for_phi(const Box& box, double phi, double radius) {
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw PackingError(fmt::format("sphere count: radius = {} is not allowed: need 0 < radius", radius));
+    throw PackingError(
+        fmt::format("sphere count: radius = {} is not allowed: need 0 < radius", radius));
   if (!(phi >= 0.0) || !std::isfinite(phi))
     throw PackingError(fmt::format("sphere count: phi = {} is not allowed: need 0 <= phi", phi));
   const double n = std::nearbyint(phi * box.volume() / sphere_volume(radius));
@@ -154,18 +161,21 @@ int sphere_count_for_phi(const Box& box, double phi, double radius) {
 PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double radius,
                                double min_gap, std::uint64_t seed) {
   // ---- input checks: every message says what is allowed -------------------------------------
-  if (n < 1) throw PackingError(fmt::format("packing: n = {} spheres is not allowed: need n >= 1", n));
+  if (n < 1)
+    throw PackingError(fmt::format("packing: n = {} spheres is not allowed: need n >= 1", n));
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw PackingError(fmt::format("packing: radius = {} is not allowed: need 0 < radius < inf", radius));
+    throw PackingError(
+        fmt::format("packing: radius = {} is not allowed: need 0 < radius < inf", radius));
   if (!(min_gap >= 0.0) || !std::isfinite(min_gap))
-    throw PackingError(fmt::format("packing: min_gap = {} is not allowed: need 0 <= min_gap < inf", min_gap));
+    throw PackingError(
+        fmt::format("packing: min_gap = {} is not allowed: need 0 <= min_gap < inf", min_gap));
   Box box = box_in;
   if (walls_z) box.periodic[2] = false;
   for (int k = 0; k < 3; ++k) {
     const double len = box.length[k];
     if (!(len > 0.0) || !std::isfinite(len))
-      throw PackingError(fmt::format("packing: box length L_{} = {} is not allowed: need 0 < L < inf",
-                                     axis_name(k), len));
+      throw PackingError(fmt::format(
+          "packing: box length L_{} = {} is not allowed: need 0 < L < inf", axis_name(k), len));
     if (box.periodic[k] && len < 2.0 * (2.0 * radius + min_gap))
       throw PackingError(fmt::format(
           "packing: periodic length L_{} = {} is below 2 (2 radius + min_gap) = {}: a sphere "
@@ -187,10 +197,10 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
         phi, n, radius, box.volume(), kMaxPackingFraction));
 
   // ---- set-up --------------------------------------------------------------------------------
-  const double r_eff = radius + 0.5 * min_gap;   // non-overlap of r_eff spheres = gap >= min_gap
-  constexpr double kInflate = 1e-3;               // push radius margin, see the header
+  const double r_eff = radius + 0.5 * min_gap;  // non-overlap of r_eff spheres = gap >= min_gap
+  constexpr double kInflate = 1e-3;             // push radius margin, see the header
   const double r_target = r_eff * (1.0 + kInflate);
-  const double margin = 1e-9 * radius;            // so recomputed gaps are >= min_gap exactly
+  const double margin = 1e-9 * radius;  // so recomputed gaps are >= min_gap exactly
   const double accept_dist2 = std::pow(2.0 * radius + min_gap + margin, 2);
   std::array<double, 3> lo{}, hi{};  // allowed centre range per direction
   for (int k = 0; k < 3; ++k) {
@@ -304,8 +314,7 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
                                             : std::numeric_limits<double>::infinity();
       for (const auto& p : result.x)
         for (int k = 0; k < 3; ++k)
-          if (!box.periodic[k])
-            gap = std::min({gap, p[k] - radius, box.length[k] - p[k] - radius});
+          if (!box.periodic[k]) gap = std::min({gap, p[k] - radius, box.length[k] - p[k] - radius});
       result.min_gap = gap;
       return result;
     }
@@ -359,11 +368,12 @@ std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box, const st
                                                         const std::vector<double>& radius,
                                                         double tolerance) {
   if (radius.size() != x.size())
-    throw std::invalid_argument(fmt::format("find_overlaps: {} positions but {} radii", x.size(),
-                                            radius.size()));
+    throw std::invalid_argument(
+        fmt::format("find_overlaps: {} positions but {} radii", x.size(), radius.size()));
   for (std::size_t i = 0; i < x.size(); ++i)
     if (!x[i].allFinite() || !std::isfinite(radius[i]))
-      throw std::invalid_argument(fmt::format("find_overlaps: sphere {} has a non-finite position or radius", i));
+      throw std::invalid_argument(
+          fmt::format("find_overlaps: sphere {} has a non-finite position or radius", i));
   std::vector<std::pair<IndexPair, double>> out;
   if (x.size() < 2) return out;
   double r_max = 0.0;
@@ -416,8 +426,7 @@ std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box, const st
           }
         }
       }
-  std::sort(out.begin(), out.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return out;
 }
 

@@ -1,7 +1,7 @@
 #include "io/scene.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <set>
@@ -105,8 +105,9 @@ std::string apply_override(toml::table& root, const std::string& ov) {
       }
     }
     if (!target) {
-      throw InputError("--set", key,
-                       fmt::format("no effect \"{}\" in the scene; effects present: {}", sel, present));
+      throw InputError(
+          "--set", key,
+          fmt::format("no effect \"{}\" in the scene; effects present: {}", sel, present));
     }
   } else {
     target = &root;
@@ -131,15 +132,17 @@ const toml::table* sub_table(const toml::table& root, const char* key, const std
   const toml::node* n = root.get(key);
   if (!n) return nullptr;
   if (!n->as_table()) {
-    throw InputError(file, key, fmt::format("expected a table [{}], got {}", key, toml_type_name(*n)));
+    throw InputError(file, key,
+                     fmt::format("expected a table [{}], got {}", key, toml_type_name(*n)));
   }
   return n->as_table();
 }
 
 Scene read_scene(const toml::table& root, const std::string& file) {
   Scene sc;
-  static const std::set<std::string> top = {"title",  "box",        "walls",    "spheres", "solvent",
-                                            "effects", "integrator", "neighbor", "run",     "output"};
+  static const std::set<std::string> top = {"title",   "box",     "walls",      "spheres",
+                                            "solvent", "effects", "integrator", "neighbor",
+                                            "run",     "output"};
   for (const auto& [k, v] : root) {
     if (!top.count(std::string(k.str()))) {
       throw InputError(file, std::string(k.str()),
@@ -170,15 +173,19 @@ Scene read_scene(const toml::table& root, const std::string& file) {
       const toml::table* t = arr->get(k)->as_table();
       if (!t) throw InputError(file, "effects[" + std::to_string(k) + "]", "expected a table");
       std::string allowed;
-      for (const EffectEntry& en : effect_registry()) allowed += std::string(allowed.empty() ? "" : ", ") + "\"" + en.type + "\"";
+      for (const EffectEntry& en : effect_registry())
+        allowed += std::string(allowed.empty() ? "" : ", ") + "\"" + en.type + "\"";
       const toml::node* type = t->get("type");
       if (!type || !type->as_string()) {
         throw InputError(file, prefix + "type", "every effect needs type = one of " + allowed);
       }
       const std::string name = type->as_string()->get();
       const EffectEntry* entry = find_effect(name);
-      if (!entry) throw InputError(file, prefix + "type", "unknown effect \"" + name + "\"; allowed " + allowed);
-      if (!seen.insert(name).second) throw InputError(file, prefix + "type", "effect \"" + name + "\" listed twice");
+      if (!entry)
+        throw InputError(file, prefix + "type",
+                         "unknown effect \"" + name + "\"; allowed " + allowed);
+      if (!seen.insert(name).second)
+        throw InputError(file, prefix + "type", "effect \"" + name + "\" listed twice");
       TomlReader reader(t, file, prefix);
       reader.skip("type");
       sc.effects.push_back(entry->make(reader, rheology));
@@ -194,12 +201,14 @@ Scene read_scene(const toml::table& root, const std::string& file) {
                      "fully periodic box are not allowed)");
   }
   if (!per[0] || !per[1]) {
-    throw InputError(file, "box.periodic", "x and y must be periodic: allowed [true, true, true] "
-                                           "or [true, true, false] with walls");
+    throw InputError(file, "box.periodic",
+                     "x and y must be periodic: allowed [true, true, true] "
+                     "or [true, true, false] with walls");
   }
   if (!sc.walls.enabled && !per[2]) {
-    throw InputError(file, "box.periodic", "a bounded z needs walls: set walls.enabled = true or "
-                                           "make z periodic");
+    throw InputError(file, "box.periodic",
+                     "a bounded z needs walls: set walls.enabled = true or "
+                     "make z periodic");
   }
   if (sc.spheres.source == "packing" && sc.spheres.velocities == "file") {
     throw InputError(file, "spheres.velocities", "\"file\" needs source = \"csv\" or \"lammps\"");
@@ -214,7 +223,8 @@ Scene read_scene(const toml::table& root, const std::string& file) {
     throw InputError(file, "run.steps", "without walls there is no applied strain: give run.steps");
   }
   if (sc.integrator.dt == 0.0 && !(sc.walls.enabled && sc.walls.gdot_star > 0.0)) {
-    throw InputError(file, "integrator.dt", "without shear the time step cannot be derived: give dt > 0");
+    throw InputError(file, "integrator.dt",
+                     "without shear the time step cannot be derived: give dt > 0");
   }
   return sc;
 }
@@ -228,8 +238,8 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     throw InputError(name, "",
-                     fmt::format("TOML syntax error at line {}, column {}: {}", e.source().begin.line,
-                                 e.source().begin.column, e.description()));
+                     fmt::format("TOML syntax error at line {}, column {}: {}",
+                                 e.source().begin.line, e.source().begin.column, e.description()));
   }
   std::set<std::string> set_keys;
   for (const std::string& ov : overrides) set_keys.insert(apply_override(root, ov));
@@ -264,7 +274,8 @@ Scene load_scene(const std::string& spec, const std::vector<std::string>& overri
   if (text.empty()) {
     std::string names;
     for (const std::string& n : embedded_scene_names()) names += (names.empty() ? "" : ", ") + n;
-    throw InputError(spec, "", "no such scene file, and not an embedded scene (embedded: " + names + ")");
+    throw InputError(spec, "",
+                     "no such scene file, and not an embedded scene (embedded: " + names + ")");
   }
   return parse_scene(text, name, "", overrides);
 }
@@ -276,7 +287,8 @@ Spheres build_spheres(const Scene& sc) {
   const auto& sp = sc.spheres;
   std::vector<Vec3> vel, omg;
   const double gdot0 = geo.nominal_shear_rate();
-  const double density = sp.stokes > 0.0 && gdot0 > 0.0 ? sp.stokes * sc.solvent.eta0 / gdot0 : sp.density;
+  const double density =
+      sp.stokes > 0.0 && gdot0 > 0.0 ? sp.stokes * sc.solvent.eta0 / gdot0 : sp.density;
   if (sp.source == "packing") {
     const long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
     if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
@@ -302,11 +314,12 @@ Spheres build_spheres(const Scene& sc) {
     if (ld.has_box) {
       const Vec3 len = ld.box_hi - ld.box_lo;
       if ((len - geo.box.length).cwiseAbs().maxCoeff() > 1e-9 * len.maxCoeff()) {
-        throw InputError(path, "box",
-                         fmt::format("the file's box [{:.6g} {:.6g} {:.6g}] differs from the scene's "
-                                     "box.length [{:.6g} {:.6g} {:.6g}]",
-                                     len.x(), len.y(), len.z(), geo.box.length.x(),
-                                     geo.box.length.y(), geo.box.length.z()));
+        throw InputError(
+            path, "box",
+            fmt::format("the file's box [{:.6g} {:.6g} {:.6g}] differs from the scene's "
+                        "box.length [{:.6g} {:.6g} {:.6g}]",
+                        len.x(), len.y(), len.z(), geo.box.length.x(), geo.box.length.y(),
+                        geo.box.length.z()));
       }
     }
     vel = ld.v;
@@ -314,9 +327,10 @@ Spheres build_spheres(const Scene& sc) {
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (geo.walls.enabled && (geo.wall_gap(s.x[i], s.radius[i], 0) < 0.0 ||
                                 geo.wall_gap(s.x[i], s.radius[i], 1) < 0.0)) {
-        throw InputError(path, fmt::format("sphere {}", i + 1),
-                         fmt::format("overlaps a wall (z = {:.6g}, radius {:.6g}, walls at 0 and {:.6g})",
-                                     s.x[i].z(), s.radius[i], geo.box.length.z()));
+        throw InputError(
+            path, fmt::format("sphere {}", i + 1),
+            fmt::format("overlaps a wall (z = {:.6g}, radius {:.6g}, walls at 0 and {:.6g})",
+                        s.x[i].z(), s.radius[i], geo.box.length.z()));
       }
     }
     const auto overlaps = find_overlaps(geo.box, s.x, s.radius, 0.0);

@@ -103,8 +103,8 @@ struct RunParams {
              Range::positive());
     v.integer("steps", steps, "1", "run length in steps (overrides strain when > 0)",
               Range{0, 1e12});
-    v.number("transient_strain", transient_strain, "1",
-             "strain discarded before averaging", Range::non_negative());
+    v.number("transient_strain", transient_strain, "1", "strain discarded before averaging",
+             Range::non_negative());
   }
 };
 

@@ -43,7 +43,8 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   std::size_t start = 0;
   for (;;) {
     const std::size_t p = s.find(sep, start);
-    out.push_back(s.substr(start, p == std::string_view::npos ? std::string_view::npos : p - start));
+    out.push_back(
+        s.substr(start, p == std::string_view::npos ? std::string_view::npos : p - start));
     if (p == std::string_view::npos) return out;
     start = p + 1;
   }
@@ -87,8 +88,8 @@ std::optional<std::int64_t> parse_int(std::string_view s) {
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError(path, "", fmt::format("cannot open the file for reading ({})",
-                                           std::strerror(errno)));
+    throw InputError(path, "",
+                     fmt::format("cannot open the file for reading ({})", std::strerror(errno)));
   }
   std::vector<std::string> lines;
   std::string line;
@@ -108,8 +109,8 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 FilePtr open_for_writing(const std::string& path) {
   FilePtr f(std::fopen(path.c_str(), "wb"));
   if (!f) {
-    throw InputError(path, "", fmt::format("cannot open the file for writing ({})",
-                                           std::strerror(errno)));
+    throw InputError(path, "",
+                     fmt::format("cannot open the file for writing ({})", std::strerror(errno)));
   }
   return f;
 }
@@ -124,9 +125,9 @@ void finish_writing(const std::string& path, FilePtr f) {
 void check_sizes(const Spheres& s, const char* who) {
   const std::size_t n = s.x.size();
   if (s.v.size() != n || s.omega.size() != n || s.radius.size() != n)
-    throw std::invalid_argument(fmt::format(
-        "{}: Spheres arrays differ in length (x {}, v {}, omega {}, radius {})", who, n,
-        s.v.size(), s.omega.size(), s.radius.size()));
+    throw std::invalid_argument(
+        fmt::format("{}: Spheres arrays differ in length (x {}, v {}, omega {}, radius {})", who, n,
+                    s.v.size(), s.omega.size(), s.radius.size()));
 }
 
 }  // namespace
@@ -165,8 +166,10 @@ LoadedSpheres read_sphere_csv(const std::string& path) {
       const auto key = [&] { return fmt::format("line {}, column {}", line_no, kCsvColumns[c]); };
       const auto value = parse_double(f);
       if (!value)
-        throw InputError(path, key(), fmt::format("'{}' is not a number; allowed: a finite "
-                                                  "decimal number such as 1.5 or -2e-3", f));
+        throw InputError(path, key(),
+                         fmt::format("'{}' is not a number; allowed: a finite "
+                                     "decimal number such as 1.5 or -2e-3",
+                                     f));
       if (!std::isfinite(*value))
         throw InputError(path, key(),
                          fmt::format("'{}' is not finite; allowed: finite numbers only", f));
@@ -196,10 +199,11 @@ void write_sphere_csv(const std::string& path, const Spheres& s) {
   fmt::memory_buffer buf;
   fmt::format_to(std::back_inserter(buf), "{}\n", kCsvHeader);
   for (std::size_t i = 0; i < s.size(); ++i) {
-    fmt::format_to(std::back_inserter(buf),
-                   "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
-                   s.x[i].x(), s.x[i].y(), s.x[i].z(), s.radius[i], s.v[i].x(), s.v[i].y(),
-                   s.v[i].z(), s.omega[i].x(), s.omega[i].y(), s.omega[i].z());
+    fmt::format_to(
+        std::back_inserter(buf),
+        "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+        s.x[i].x(), s.x[i].y(), s.x[i].z(), s.radius[i], s.v[i].x(), s.v[i].y(), s.v[i].z(),
+        s.omega[i].x(), s.omega[i].y(), s.omega[i].z());
   }
   std::fwrite(buf.data(), 1, buf.size(), f.get());
   finish_writing(path, std::move(f));
@@ -210,9 +214,9 @@ void write_sphere_csv(const std::string& path, const Spheres& s) {
 namespace {
 
 struct DataLine {
-  std::size_t number;             // 1-based line number in the file
-  std::string_view text;          // comment stripped, trimmed
-  std::string_view comment;       // after '#', trimmed ("" if none)
+  std::size_t number;        // 1-based line number in the file
+  std::string_view text;     // comment stripped, trimmed
+  std::string_view comment;  // after '#', trimmed ("" if none)
 };
 
 bool is_section_keyword(const DataLine& l) {
@@ -225,7 +229,8 @@ bool is_section_keyword(const DataLine& l) {
 
 LoadedSpheres read_lammps_data(const std::string& path) {
   const std::vector<std::string> raw = read_lines(path);
-  if (raw.empty()) throw InputError(path, "line 1", "the file is empty; expected a LAMMPS data file");
+  if (raw.empty())
+    throw InputError(path, "line 1", "the file is empty; expected a LAMMPS data file");
   std::vector<DataLine> lines;
   lines.reserve(raw.size());
   for (std::size_t i = 1; i < raw.size(); ++i) {  // line 1 is the title, skipped like LAMMPS
@@ -252,18 +257,22 @@ LoadedSpheres read_lammps_data(const std::string& path) {
     if (t.size() == 2 && t[1] == "atoms") {
       const auto v = parse_int(t[0]);
       if (!v || *v < 0)
-        throw InputError(path, key, fmt::format("atom count '{}' is not allowed: need an "
-                                                "integer >= 0", t[0]));
+        throw InputError(path, key,
+                         fmt::format("atom count '{}' is not allowed: need an "
+                                     "integer >= 0",
+                                     t[0]));
       n_atoms = *v;
     } else if (t.size() == 3 && t[1] == "atom" && t[2] == "types") {
       const auto v = parse_int(t[0]);
       if (!v || *v < 1)
-        throw InputError(path, key, fmt::format("atom type count '{}' is not allowed: need an "
-                                                "integer >= 1", t[0]));
+        throw InputError(path, key,
+                         fmt::format("atom type count '{}' is not allowed: need an "
+                                     "integer >= 1",
+                                     t[0]));
       n_types = *v;
-    } else if (t.size() == 4 && ((t[2] == "xlo" && t[3] == "xhi") ||
-                                 (t[2] == "ylo" && t[3] == "yhi") ||
-                                 (t[2] == "zlo" && t[3] == "zhi"))) {
+    } else if (t.size() == 4 &&
+               ((t[2] == "xlo" && t[3] == "xhi") || (t[2] == "ylo" && t[3] == "yhi") ||
+                (t[2] == "zlo" && t[3] == "zhi"))) {
       const int k = t[2][0] - 'x';
       const auto a = parse_double(t[0]), b = parse_double(t[1]);
       if (!a || !b || !std::isfinite(*a) || !std::isfinite(*b) || !(*a < *b))
@@ -323,8 +332,8 @@ LoadedSpheres read_lammps_data(const std::string& path) {
   const auto number = [&](std::string_view tok, const std::string& key, const char* what) {
     const auto v = parse_double(tok);
     if (!v || !std::isfinite(*v))
-      throw InputError(path, key, fmt::format("{} '{}' is not allowed: need a finite number",
-                                              what, tok));
+      throw InputError(path, key,
+                       fmt::format("{} '{}' is not allowed: need a finite number", what, tok));
     return *v;
   };
 
@@ -344,8 +353,9 @@ LoadedSpheres read_lammps_data(const std::string& path) {
     const std::size_t keyword_line = l.number;
     ++pos;
     if (name == "Atoms") {
-      if (have_atoms) throw InputError(path, fmt::format("Atoms, line {}", keyword_line),
-                                       "a second Atoms section; only one is allowed");
+      if (have_atoms)
+        throw InputError(path, fmt::format("Atoms, line {}", keyword_line),
+                         "a second Atoms section; only one is allowed");
       if (!l.comment.empty() && l.comment != "sphere")
         throw InputError(path, fmt::format("Atoms, line {}", keyword_line),
                          fmt::format("atom style '{}' is not supported: only 'Atoms # sphere' "
@@ -354,75 +364,91 @@ LoadedSpheres read_lammps_data(const std::string& path) {
       if (!n_types) throw InputError(path, "header", "missing the 'N atom types' header line");
       have_atoms = true;
       atoms.reserve(static_cast<std::size_t>(*n_atoms));
-      read_section("Atoms", *n_atoms, [&](const DataLine& dl, const auto& t, const std::string& key) {
-        if (t.size() != 7 && t.size() != 10)
-          throw InputError(path, key,
-                           fmt::format("expected 7 columns (atom-ID atom-type diameter density x "
-                                       "y z) or 10 (with image flags ix iy iz), got {}",
-                                       t.size()));
-        const auto id = parse_int(t[0]);
-        if (!id || *id < 1)
-          throw InputError(path, key, fmt::format("atom-ID '{}' is not allowed: need an integer "
-                                                  ">= 1", t[0]));
-        const auto type = parse_int(t[1]);
-        if (!type || *type < 1 || *type > *n_types)
-          throw InputError(path, key, fmt::format("atom-type '{}' is not allowed: need an "
-                                                  "integer from 1 to {} (the header's atom "
-                                                  "types)", t[1], *n_types));
-        const double diameter = number(t[2], key, "diameter");
-        if (!(diameter > 0.0))
-          throw InputError(path, key, fmt::format("diameter {} is not allowed: need diameter > 0",
-                                                  t[2]));
-        const double density = number(t[3], key, "density");
-        if (!(density > 0.0))
-          throw InputError(path, key, fmt::format("density {} is not allowed: need density > 0",
-                                                  t[3]));
-        const Vec3 x(number(t[4], key, "x"), number(t[5], key, "y"), number(t[6], key, "z"));
-        for (std::size_t c = 7; c < t.size(); ++c)
-          if (!parse_int(t[c]))
-            throw InputError(path, key, fmt::format("image flag '{}' is not allowed: need an "
-                                                    "integer", t[c]));
-        if (const auto [it, fresh] = atom_line.emplace(*id, dl.number); !fresh)
-          throw InputError(path, key, fmt::format("atom-ID {} is duplicated (first on line {}); "
-                                                  "IDs must be unique", *id, it->second));
-        atoms.push_back({*id, diameter, density, x});
-      });
+      read_section(
+          "Atoms", *n_atoms, [&](const DataLine& dl, const auto& t, const std::string& key) {
+            if (t.size() != 7 && t.size() != 10)
+              throw InputError(
+                  path, key,
+                  fmt::format("expected 7 columns (atom-ID atom-type diameter density x "
+                              "y z) or 10 (with image flags ix iy iz), got {}",
+                              t.size()));
+            const auto id = parse_int(t[0]);
+            if (!id || *id < 1)
+              throw InputError(path, key,
+                               fmt::format("atom-ID '{}' is not allowed: need an integer "
+                                           ">= 1",
+                                           t[0]));
+            const auto type = parse_int(t[1]);
+            if (!type || *type < 1 || *type > *n_types)
+              throw InputError(path, key,
+                               fmt::format("atom-type '{}' is not allowed: need an "
+                                           "integer from 1 to {} (the header's atom "
+                                           "types)",
+                                           t[1], *n_types));
+            const double diameter = number(t[2], key, "diameter");
+            if (!(diameter > 0.0))
+              throw InputError(path, key,
+                               fmt::format("diameter {} is not allowed: need diameter > 0", t[2]));
+            const double density = number(t[3], key, "density");
+            if (!(density > 0.0))
+              throw InputError(path, key,
+                               fmt::format("density {} is not allowed: need density > 0", t[3]));
+            const Vec3 x(number(t[4], key, "x"), number(t[5], key, "y"), number(t[6], key, "z"));
+            for (std::size_t c = 7; c < t.size(); ++c)
+              if (!parse_int(t[c]))
+                throw InputError(path, key,
+                                 fmt::format("image flag '{}' is not allowed: need an "
+                                             "integer",
+                                             t[c]));
+            if (const auto [it, fresh] = atom_line.emplace(*id, dl.number); !fresh)
+              throw InputError(path, key,
+                               fmt::format("atom-ID {} is duplicated (first on line {}); "
+                                           "IDs must be unique",
+                                           *id, it->second));
+            atoms.push_back({*id, diameter, density, x});
+          });
     } else if (name == "Velocities") {
-      if (have_velocities) throw InputError(path, fmt::format("Velocities, line {}", keyword_line),
-                                            "a second Velocities section; only one is allowed");
+      if (have_velocities)
+        throw InputError(path, fmt::format("Velocities, line {}", keyword_line),
+                         "a second Velocities section; only one is allowed");
       have_velocities = true;
-      read_section("Velocities", *n_atoms,
-                   [&](const DataLine& dl, const auto& t, const std::string& key) {
-        if (t.size() != 7)
-          throw InputError(path, key, fmt::format("expected 7 columns (atom-ID vx vy vz wx wy "
-                                                  "wz) for atom_style sphere, got {}", t.size()));
-        const auto id = parse_int(t[0]);
-        if (!id || *id < 1)
-          throw InputError(path, key, fmt::format("atom-ID '{}' is not allowed: need an integer "
-                                                  ">= 1", t[0]));
-        VelocityRecord r{Vec3(number(t[1], key, "vx"), number(t[2], key, "vy"),
-                              number(t[3], key, "vz")),
-                         Vec3(number(t[4], key, "wx"), number(t[5], key, "wy"),
-                              number(t[6], key, "wz")),
-                         dl.number};
-        if (const auto [it, fresh] = velocities.emplace(*id, r); !fresh)
-          throw InputError(path, key, fmt::format("atom-ID {} is duplicated (first on line {}); "
-                                                  "IDs must be unique", *id, it->second.line));
-      });
+      read_section(
+          "Velocities", *n_atoms, [&](const DataLine& dl, const auto& t, const std::string& key) {
+            if (t.size() != 7)
+              throw InputError(path, key,
+                               fmt::format("expected 7 columns (atom-ID vx vy vz wx wy "
+                                           "wz) for atom_style sphere, got {}",
+                                           t.size()));
+            const auto id = parse_int(t[0]);
+            if (!id || *id < 1)
+              throw InputError(path, key,
+                               fmt::format("atom-ID '{}' is not allowed: need an integer "
+                                           ">= 1",
+                                           t[0]));
+            VelocityRecord r{
+                Vec3(number(t[1], key, "vx"), number(t[2], key, "vy"), number(t[3], key, "vz")),
+                Vec3(number(t[4], key, "wx"), number(t[5], key, "wy"), number(t[6], key, "wz")),
+                dl.number};
+            if (const auto [it, fresh] = velocities.emplace(*id, r); !fresh)
+              throw InputError(path, key,
+                               fmt::format("atom-ID {} is duplicated (first on line {}); "
+                                           "IDs must be unique",
+                                           *id, it->second.line));
+          });
     } else if (name == "Masses") {
       // Per-type masses do not apply: atom_style sphere takes mass from diameter and density.
       if (!n_types) throw InputError(path, "header", "missing the 'N atom types' header line");
       read_section("Masses", *n_types, [](const DataLine&, const auto&, const std::string&) {});
     } else {
-      throw InputError(path, fmt::format("line {}", keyword_line),
-                       fmt::format("unknown section '{}'; allowed: Atoms, Velocities, Masses",
-                                   name));
+      throw InputError(
+          path, fmt::format("line {}", keyword_line),
+          fmt::format("unknown section '{}'; allowed: Atoms, Velocities, Masses", name));
     }
   }
   if (!have_atoms && *n_atoms > 0)
-    throw InputError(path, "Atoms",
-                     fmt::format("missing the Atoms section; the header declares {} atoms",
-                                 *n_atoms));
+    throw InputError(
+        path, "Atoms",
+        fmt::format("missing the Atoms section; the header declares {} atoms", *n_atoms));
   for (const auto& [id, r] : velocities)
     if (!atom_line.count(id))
       throw InputError(path, fmt::format("Velocities, line {}", r.line),
@@ -445,8 +471,7 @@ LoadedSpheres read_lammps_data(const std::string& path) {
   return out;
 }
 
-void write_lammps_data(const std::string& path, const Box& box, const Spheres& s,
-                       double density) {
+void write_lammps_data(const std::string& path, const Box& box, const Spheres& s, double density) {
   check_sizes(s, "write_lammps_data");
   if (!(density > 0.0) || !std::isfinite(density))
     throw std::invalid_argument(fmt::format(
@@ -457,8 +482,8 @@ void write_lammps_data(const std::string& path, const Box& box, const Spheres& s
   fmt::format_to(out, "LAMMPS data file written by sphlub {} (atom_style sphere)\n\n",
                  SPHLUB_VERSION);
   fmt::format_to(out, "{} atoms\n1 atom types\n\n", s.size());
-  fmt::format_to(out, "0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n",
-                 box.length.x(), box.length.y(), box.length.z());
+  fmt::format_to(out, "0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\n", box.length.x(),
+                 box.length.y(), box.length.z());
   // Sections are written only when non-empty: a section keyword must be followed by lines.
   if (s.size() == 0) {
     std::fwrite(buf.data(), 1, buf.size(), f.get());
@@ -467,8 +492,8 @@ void write_lammps_data(const std::string& path, const Box& box, const Spheres& s
   }
   fmt::format_to(out, "Atoms # sphere\n\n");
   for (std::size_t i = 0; i < s.size(); ++i) {
-    fmt::format_to(out, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1,
-                   2.0 * s.radius[i], density, s.x[i].x(), s.x[i].y(), s.x[i].z());
+    fmt::format_to(out, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, 2.0 * s.radius[i],
+                   density, s.x[i].x(), s.x[i].y(), s.x[i].z());
   }
   fmt::format_to(out, "\nVelocities\n\n");
   for (std::size_t i = 0; i < s.size(); ++i) {

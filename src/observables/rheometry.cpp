@@ -56,18 +56,4 @@ double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<
   return g;
 }
 
-Vec3 total_momentum(const Spheres& s) {
-  Vec3 p = Vec3::Zero();
-  for (std::size_t i = 0; i < s.size(); ++i) p += s.mass[i] * s.v[i];
-  return p;
-}
-
-double kinetic_energy(const Spheres& s) {
-  double e = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    e += 0.5 * s.mass[i] * s.v[i].squaredNorm() + 0.5 * s.inertia[i] * s.omega[i].squaredNorm();
-  }
-  return e;
-}
-
 }  // namespace sphlub

@@ -37,8 +37,5 @@ void collect_gap_samples(const Geometry& geo, const Spheres& s, const std::vecto
 // Smallest surface gap over the given pairs (and the walls, if any).
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs);
 
-// Total linear momentum and kinetic energy (translational + rotational).
-Vec3 total_momentum(const Spheres& s);
-double kinetic_energy(const Spheres& s);
 
 }  // namespace sphlub

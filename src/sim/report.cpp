@@ -1,7 +1,7 @@
 #include "sim/report.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -21,8 +21,9 @@ std::vector<std::pair<std::string, std::vector<ParamInfo>>> sections(const Simul
   out.push_back({"spheres", describe_params(sc.spheres)});
   out.push_back({"solvent", describe_params(sc.solvent)});
   for (std::size_t k = 0; k < sc.effects.size(); ++k) {
-    out.push_back({"effects[" + std::to_string(k) + "] type = \"" + std::string(sc.effects[k]->type()) + "\"",
-                   sc.effects[k]->parameters()});
+    out.push_back(
+        {"effects[" + std::to_string(k) + "] type = \"" + std::string(sc.effects[k]->type()) + "\"",
+         sc.effects[k]->parameters()});
   }
   out.push_back({"integrator", describe_params(sc.integrator)});
   out.push_back({"neighbor", describe_params(sc.neighbor)});
@@ -58,11 +59,11 @@ std::vector<std::pair<std::string, std::string>> derived_rows(const Simulation& 
 std::string fields_text(const Simulation& sim) {
   std::string f = "x, v, radius, mass";
   f += ", omega, inertia";  // always held: spheres are rigid bodies
-  for (const auto& e : sim.force_field().effects) f += ", force/torque/virial[" + std::string(e->type()) + "]";
+  for (const auto& e : sim.force_field().effects)
+    f += ", force/torque/virial[" + std::string(e->type()) + "]";
   if (!sim.force_field().effects.empty()) f += ", Verlet pair list";
   return f;
 }
-
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path);
@@ -83,7 +84,8 @@ std::string describe_text(const Simulation& sim) {
        "eta0 a^2/F0\n";
   o << "mode: lubrication dynamics (spheres without an explicit fluid)\n";
   if (sc.solvent.rheology == "power_law_cutoff") {
-    o << "note: thinning law eta = eta0 (gdot/gdot_c)^(-m) above gdot_c (physics.md Decision 1: the "
+    o << "note: thinning law eta = eta0 (gdot/gdot_c)^(-m) above gdot_c (physics.md Decision 1: "
+         "the "
          "seed prints +m, which would thicken)\n";
   }
   for (const auto& [name, params] : sections(sim)) {
@@ -95,9 +97,10 @@ std::string describe_text(const Simulation& sim) {
   }
   o << "fields allocated: " << fields_text(sim) << "\n";
   o << "cut-offs (surface gap, a):";
-  for (const auto& e : sim.force_field().effects) o << fmt::format(" {} {:.4g};", e->type(), e->gap_cutoff());
-  o << fmt::format(" neighbour list centre cut-off {:.4g} + skin {:.4g}\n", sim.neighbor_list().cutoff(),
-                   sim.neighbor_list().skin());
+  for (const auto& e : sim.force_field().effects)
+    o << fmt::format(" {} {:.4g};", e->type(), e->gap_cutoff());
+  o << fmt::format(" neighbour list centre cut-off {:.4g} + skin {:.4g}\n",
+                   sim.neighbor_list().cutoff(), sim.neighbor_list().skin());
   o << "derived:\n";
   for (const auto& [k, v] : derived_rows(sim)) o << fmt::format("  {:<58} {}\n", k, v);
   return o.str();
@@ -105,7 +108,8 @@ std::string describe_text(const Simulation& sim) {
 
 std::string describe_json(const Simulation& sim) {
   std::string o = "{";
-  o += "\"scene\":" + json_string(sim.scene().name) + ",\"title\":" + json_string(sim.scene().title);
+  o +=
+      "\"scene\":" + json_string(sim.scene().name) + ",\"title\":" + json_string(sim.scene().title);
   o += ",\"units\":\"length a, viscosity eta0, force F0, time eta0 a^2/F0\",\"sections\":{";
   bool first = true;
   for (const auto& [name, params] : sections(sim)) {
@@ -114,7 +118,8 @@ std::string describe_json(const Simulation& sim) {
     bool f2 = true;
     for (const ParamInfo& p : params) {
       o += std::string(f2 ? "" : ",") + json_string(p.key) + ":{\"value\":" + json_string(p.value) +
-           ",\"default\":" + json_string(p.fallback) + ",\"dimension\":" + json_string(p.dimension) + "}";
+           ",\"default\":" + json_string(p.fallback) +
+           ",\"dimension\":" + json_string(p.dimension) + "}";
       f2 = false;
     }
     o += "}";
@@ -136,14 +141,16 @@ std::string forces_json(Simulation& sim) {
   auto vec = [](const Vec3& v) {
     return "[" + json_number(v.x()) + "," + json_number(v.y()) + "," + json_number(v.z()) + "]";
   };
-  std::string o = "{\"scene\":" + json_string(sim.scene().name) + ",\"n\":" + std::to_string(s.size());
+  std::string o =
+      "{\"scene\":" + json_string(sim.scene().name) + ",\"n\":" + std::to_string(s.size());
   o += ",\"units\":{\"force\":\"F0\",\"torque\":\"F0 a\",\"stress\":\"F0/a^2\"},\"components\":[";
   std::vector<Vec3> ft(s.size(), Vec3::Zero()), tt(s.size(), Vec3::Zero());
   for (std::size_t c = 0; c < ff.components.size(); ++c) {
     const ForceComponent& fc = ff.components[c];
     o += std::string(c ? "," : "") + "{\"name\":" + json_string(fc.name) +
-         ",\"pair_count\":" + std::to_string(fc.pair_count) + ",\"wall_count\":" + std::to_string(fc.wall_count) +
-         ",\"wall_force\":[" + vec(fc.wall_force[0]) + "," + vec(fc.wall_force[1]) + "],\"force\":[";
+         ",\"pair_count\":" + std::to_string(fc.pair_count) +
+         ",\"wall_count\":" + std::to_string(fc.wall_count) + ",\"wall_force\":[" +
+         vec(fc.wall_force[0]) + "," + vec(fc.wall_force[1]) + "],\"force\":[";
     for (std::size_t i = 0; i < s.size(); ++i) {
       o += (i ? "," : "") + vec(fc.force[i]);
       ft[i] += fc.force[i];
@@ -176,10 +183,11 @@ std::string forces_text(Simulation& sim) {
       tmax = std::max(tmax, fc.torque[i].norm());
       sum += fc.force[i];
     }
-    o << fmt::format("  {:<12} pairs {:>7}  wall contacts {:>5}  max|F| {:.6e} F0  max|T| {:.6e} F0 a  "
-                     "|sum F + F_walls| {:.2e}\n",
-                     fc.name, fc.pair_count, fc.wall_count, fmax, tmax,
-                     (sum + fc.wall_force[0] + fc.wall_force[1]).norm());
+    o << fmt::format(
+        "  {:<12} pairs {:>7}  wall contacts {:>5}  max|F| {:.6e} F0  max|T| {:.6e} F0 a  "
+        "|sum F + F_walls| {:.2e}\n",
+        fc.name, fc.pair_count, fc.wall_count, fmax, tmax,
+        (sum + fc.wall_force[0] + fc.wall_force[1]).norm());
   }
   return o.str();
 }
@@ -194,9 +202,11 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
 
   std::string j = "{\n";
   j += "\"sphlub_version\":" + json_string(SPHLUB_VERSION) + ",\n";
-  j += "\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err) + ",\n";
+  j += "\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err) +
+       ",\n";
   j += "\"eta_r_definition\":\"1 + sigma_xz(particles on walls) / (eta0 gdot_eff)\",\n";
-  j += "\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot_eff_err\":" + json_number(res.gdot_eff_err) + ",\n";
+  j += "\"gdot_eff\":" + json_number(res.gdot_eff) +
+       ",\"gdot_eff_err\":" + json_number(res.gdot_eff_err) + ",\n";
   j += "\"gdot_nominal\":" + json_number(d.gdot) + ",\"gdot_star\":" + json_number(d.gdot_star) +
        ",\"gdot_eff_star\":" + json_number(shear_rate_to_star(res.gdot_eff, eta0)) + ",\n";
   j += "\"sigma_xz\":" + json_number(res.sigma_particles + eta0 * res.gdot_eff) +
@@ -204,19 +214,23 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
        ",\"sigma_xz_particles_err\":" + json_number(res.sigma_particles_err) + ",\n";
   j += "\"sigma_xz_by_component\":{";
   for (std::size_t c = 0; c < res.components.size(); ++c)
-    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":" + json_number(res.sigma_component[c]);
+    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":" +
+         json_number(res.sigma_component[c]);
   j += "},\n\"stress_tensor_by_component\":{";
   for (std::size_t c = 0; c < res.components.size(); ++c) {
     const Mat3& m = res.stress_component[c];
     j += std::string(c ? "," : "") + json_string(res.components[c]) + ":[";
     for (int r = 0; r < 3; ++r)
-      j += std::string(r ? "," : "") + "[" + json_number(m(r, 0)) + "," + json_number(m(r, 1)) + "," + json_number(m(r, 2)) + "]";
+      j += std::string(r ? "," : "") + "[" + json_number(m(r, 0)) + "," + json_number(m(r, 1)) +
+           "," + json_number(m(r, 2)) + "]";
     j += "]";
   }
   j += "},\n";
-  j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) + ",\"steps\":" + std::to_string(res.steps) +
-       ",\"dt\":" + json_number(d.dt) + ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
-  j += "\"min_gap\":" + json_number(res.min_gap) + ",\"momentum_residual\":" + json_number(res.momentum_residual) +
+  j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) +
+       ",\"steps\":" + std::to_string(res.steps) + ",\"dt\":" + json_number(d.dt) +
+       ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
+  j += "\"min_gap\":" + json_number(res.min_gap) +
+       ",\"momentum_residual\":" + json_number(res.momentum_residual) +
        ",\"max_sweeps_used\":" + std::to_string(res.max_sweeps_used) +
        ",\"max_substeps_used\":" + std::to_string(res.max_substeps_used) + ",\n";
   j += "\"wall_seconds\":" + json_number(res.wall_seconds) + ",\n";
@@ -224,33 +238,38 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   write_file((fs::path(dir) / "summary.json").string(), j);
 
   std::ostringstream ts;
-  ts << "# sphlub time series; scene " << sim.scene().name << "; sigma in F0/a^2, gdot in F0/(eta0 a^2)\n";
+  ts << "# sphlub time series; scene " << sim.scene().name
+     << "; sigma in F0/a^2, gdot in F0/(eta0 a^2)\n";
   ts << "step,strain,time,gdot_eff,sigma_particles,eta_r_inst";
   for (const std::string& c : res.components) ts << ",sigma_" << c;
   ts << ",min_gap,sweeps,substeps,kinetic\n";
   for (const Sample& s : res.series) {
-    ts << fmt::format("{},{:.8g},{:.8g},{:.10g},{:.10g},{:.10g}", s.step, s.strain, s.time, s.gdot_eff,
-                      s.sigma_particles, s.gdot_eff != 0.0 ? 1.0 + s.sigma_particles / (eta0 * s.gdot_eff) : 0.0);
+    ts << fmt::format("{},{:.8g},{:.8g},{:.10g},{:.10g},{:.10g}", s.step, s.strain, s.time,
+                      s.gdot_eff, s.sigma_particles,
+                      s.gdot_eff != 0.0 ? 1.0 + s.sigma_particles / (eta0 * s.gdot_eff) : 0.0);
     for (double v : s.sigma) ts << fmt::format(",{:.10g}", v);
     ts << fmt::format(",{:.6e},{:.3g},{:.3g},{:.6e}\n", s.min_gap, s.sweeps, s.substeps, s.kinetic);
   }
   write_file((fs::path(dir) / "timeseries.csv").string(), ts.str());
 
   std::ostringstream gs;
-  gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = (9/8)(|n.v|/s) "
+  gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = "
+        "(9/8)(|n.v|/s) "
         "sqrt(3a'/(2s)); nominal gdot = "
      << fmt::format("{:.10g}", d.gdot) << "\n";
   gs << "s,v_n,gdot_loc,gdot_loc_over_gdot\n";
   for (const GapSample& g : res.gap_samples)
-    gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc, d.gdot > 0 ? g.gdot_loc / d.gdot : 0.0);
+    gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc,
+                      d.gdot > 0 ? g.gdot_loc / d.gdot : 0.0);
   write_file((fs::path(dir) / "gap_samples.csv").string(), gs.str());
-  write_file((fs::path(dir) / "scene.toml").string(), "# resolved scene (after --set)\n" + sim.scene().source_text + "\n");
+  write_file((fs::path(dir) / "scene.toml").string(),
+             "# resolved scene (after --set)\n" + sim.scene().source_text + "\n");
   write_file((fs::path(dir) / "describe.txt").string(), describe_text(sim));
 
   // plots
   PlotSpec p;
-  p.title = fmt::format("eta_r vs strain (phi = {:.3f}, gdot* = {:.3g}); mean {:.4g} +- {:.2g}", d.phi,
-                        d.gdot_star, res.eta_r, res.eta_r_err);
+  p.title = fmt::format("eta_r vs strain (phi = {:.3f}, gdot* = {:.3g}); mean {:.4g} +- {:.2g}",
+                        d.phi, d.gdot_star, res.eta_r, res.eta_r_err);
   p.xlabel = "strain";
   p.ylabel = "eta_r (instantaneous)";
   PlotSeries ser;

@@ -1,8 +1,8 @@
 #include "sim/simulation.hpp"
 
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <ostream>
 
 #include "core/constants.hpp"
@@ -38,10 +38,11 @@ void Simulation::init() {
   // periodic lengths must hold the minimum image of the interaction range
   for (int k = 0; k < 3; ++k) {
     if (geo_.box.periodic[k] && geo_.box.length[k] < 2.0 * (nl_.cutoff() + nl_.skin())) {
-      throw InputError(file, "box.length",
-                       fmt::format("periodic length {} = {:.6g} a is below 2 (interaction range + "
-                                   "skin) = {:.6g} a: enlarge the box",
-                                   "xyz"[k], geo_.box.length[k], 2.0 * (nl_.cutoff() + nl_.skin())));
+      throw InputError(
+          file, "box.length",
+          fmt::format("periodic length {} = {:.6g} a is below 2 (interaction range + "
+                      "skin) = {:.6g} a: enlarge the box",
+                      "xyz"[k], geo_.box.length[k], 2.0 * (nl_.cutoff() + nl_.skin())));
     }
   }
   Derived& d = derived_;
@@ -61,7 +62,9 @@ void Simulation::init() {
       d.gdot > 0.0 ? static_cast<long>(std::ceil(scene_.run.transient_strain / (d.gdot * d.dt)))
                    : 0;
   d.pair_cutoff = nl_.cutoff();
-  d.stokes = spheres_.size() > 0 ? spheres_.mass[0] / (4.0 / 3.0 * kPi) * d.gdot / scene_.solvent.eta0 : 0.0;
+  d.stokes = spheres_.size() > 0
+                 ? spheres_.mass[0] / (4.0 / 3.0 * kPi) * d.gdot / scene_.solvent.eta0
+                 : 0.0;
   d.gdot_c_star = scene_.solvent.gdot_c_star;
   if (const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"))) {
     double m = 0.0;
@@ -73,7 +76,9 @@ void Simulation::init() {
   evaluate();
 }
 
-void Simulation::evaluate() { Integrator::evaluate_all(geo_, spheres_, ff_, nl_.pairs()); }
+void Simulation::evaluate() {
+  Integrator::evaluate_all(geo_, spheres_, ff_, nl_.pairs());
+}
 
 StepStats Simulation::step() {
   StepStats st = integrator_.step(geo_, spheres_, ff_, nl_, derived_.dt);
@@ -113,7 +118,8 @@ RunResult Simulation::run(std::ostream* progress) {
     subs_acc += static_cast<double>(st.substeps);
     ++acc_n;
     if (k > derived_.transient_steps) {
-      for (std::size_t c = 0; c < nc; ++c) stress_acc[c] += ff_.components[c].stress(geo_.box.volume());
+      for (std::size_t c = 0; c < nc; ++c)
+        stress_acc[c] += ff_.components[c].stress(geo_.box.volume());
       ++stress_n;
     }
     if (k % every == 0 || k == derived_.steps) {
@@ -127,7 +133,8 @@ RunResult Simulation::run(std::ostream* progress) {
         s.sigma_particles += s.sigma[c];
         sig_acc[c] = 0.0;
       }
-      s.gdot_eff = geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
+      s.gdot_eff =
+          geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
       s.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
       res.min_gap = std::min(res.min_gap, s.min_gap);
       s.sweeps = sweeps_acc / static_cast<double>(acc_n);
@@ -142,8 +149,8 @@ RunResult Simulation::run(std::ostream* progress) {
       }
     }
     const auto now = clock::now();
-    if (progress && (std::chrono::duration<double>(now - last_print).count() > 2.0 ||
-                     k == derived_.steps)) {
+    if (progress &&
+        (std::chrono::duration<double>(now - last_print).count() > 2.0 || k == derived_.steps)) {
       last_print = now;
       const double el = std::chrono::duration<double>(now - t0).count();
       const double rate = static_cast<double>(k) / el;
@@ -153,8 +160,9 @@ RunResult Simulation::run(std::ostream* progress) {
           "eta_r(now) {:.3f}  min gap {:.2e}\n",
           k, derived_.steps, derived_.gdot * time_, rate, rate * static_cast<double>(derived_.n),
           static_cast<double>(derived_.steps - k) / rate,
-          last && last->gdot_eff > 0 ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
-                                     : std::nan(""),
+          last && last->gdot_eff > 0
+              ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
+              : std::nan(""),
           last ? last->min_gap : std::nan(""));
       progress->flush();
     }
@@ -162,7 +170,8 @@ RunResult Simulation::run(std::ostream* progress) {
   res.steps = derived_.steps;
   res.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   const Vec3 dp = total_momentum(spheres_) - p0 + wall_impulse;
-  res.momentum_residual = dp.norm() / std::max(wall_impulse_abs + total_momentum(spheres_).norm() + p0.norm(), 1e-300);
+  res.momentum_residual =
+      dp.norm() / std::max(wall_impulse_abs + total_momentum(spheres_).norm() + p0.norm(), 1e-300);
 
   // averages after the transient: eta_r per block as a ratio of block means
   std::vector<double> sig, gd;
@@ -175,11 +184,13 @@ RunResult Simulation::run(std::ostream* progress) {
   res.sigma_component.assign(nc, 0.0);
   for (const Sample& s : res.series) {
     if (s.step <= derived_.transient_steps) continue;
-    for (std::size_t c = 0; c < nc; ++c) res.sigma_component[c] += s.sigma[c] / static_cast<double>(sig.size());
+    for (std::size_t c = 0; c < nc; ++c)
+      res.sigma_component[c] += s.sigma[c] / static_cast<double>(sig.size());
   }
   res.stress_component.resize(nc);
   for (std::size_t c = 0; c < nc; ++c)
-    res.stress_component[c] = stress_n > 0 ? Mat3(stress_acc[c] / static_cast<double>(stress_n)) : Mat3::Zero();
+    res.stress_component[c] =
+        stress_n > 0 ? Mat3(stress_acc[c] / static_cast<double>(stress_n)) : Mat3::Zero();
   if (!sig.empty() && geo_.walls.enabled) {
     const BlockAverage bs = block_average(sig, static_cast<std::size_t>(scene_.output.blocks));
     const BlockAverage bg = block_average(gd, static_cast<std::size_t>(scene_.output.blocks));
