@@ -103,7 +103,8 @@ TEST(Lubrication, RigidMotionGivesNoForce) {
     const Vec3 d = c.s.x[p.i] - c.s.x[p.j];
     const double h = d.norm() - c.s.radius[p.i] - c.s.radius[p.j];
     const Vec3 n = d.normalized();
-    const double bound = lub.pair_coefficients(h, c.s.radius[p.i], c.s.radius[p.j]).sh * h * W.cross(n).norm();
+    const double bound =
+        lub.pair_coefficients(h, c.s.radius[p.i], c.s.radius[p.j]).sh * h * W.cross(n).norm();
     EXPECT_NEAR(fc.force[p.i].norm(), bound, 1e-9 * (1.0 + bound)) << p.i;
   }
 }
@@ -154,9 +155,11 @@ TEST(Lubrication, SmallStepImpulseMatchesExplicitForce) {
       for (std::size_t i = 0; i < c.s.size(); ++i) {
         const double scale = 1.0 + exp_f.force[i].norm();
         EXPECT_LT((imp_f.force[i] - exp_f.force[i]).norm(), 1e-4 * scale) << model << i;
-        EXPECT_LT((imp_f.torque[i] - exp_f.torque[i]).norm(), 1e-4 * (1.0 + exp_f.torque[i].norm()));
+        EXPECT_LT((imp_f.torque[i] - exp_f.torque[i]).norm(),
+                  1e-4 * (1.0 + exp_f.torque[i].norm()));
       }
-      EXPECT_LT((imp_f.wall_force[0] - exp_f.wall_force[0]).norm(), 1e-4 * (1.0 + exp_f.wall_force[0].norm()));
+      EXPECT_LT((imp_f.wall_force[0] - exp_f.wall_force[0]).norm(),
+                1e-4 * (1.0 + exp_f.wall_force[0].norm()));
     }
   }
 }
@@ -182,7 +185,8 @@ TEST(Repulsion, ForceIsMinusEnergyDerivativeAndFiniteAtContact) {
     const double h = 1e-7 * s;
     const double fd = -(rep.energy(s + h) - rep.energy(s - h)) / (2.0 * h);
     EXPECT_NEAR(rep.force(s), fd, 1e-6 * rep.force(s)) << s;
-    EXPECT_NEAR(rep.force(s), std::exp(-s / p.tau_inv) / (p.tau_inv * (1.0 - std::exp(-s / p.tau_inv))),
+    EXPECT_NEAR(rep.force(s),
+                std::exp(-s / p.tau_inv) / (p.tau_inv * (1.0 - std::exp(-s / p.tau_inv))),
                 1e-10 * rep.force(s));
   }
   for (double s : {p.s_min, 0.0, -0.5, -2.0}) {

@@ -51,7 +51,8 @@ void expect_error(const std::string& text, const std::vector<std::string>& sets,
 }
 
 std::string tmp_dir() {
-  auto d = std::filesystem::temp_directory_path() / ("sphlub_test_scene_" + std::to_string(::getpid()));
+  auto d =
+      std::filesystem::temp_directory_path() / ("sphlub_test_scene_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
   return d.string();
 }
@@ -96,11 +97,13 @@ TEST(Scene, OutOfRange) {
   expect_error(kBase, {"solvent.m=1.5"}, "solvent.m", "out of range", "--set");
   expect_error(kBase, {"lubrication.h_min=-1e-3"}, "effects[0].h_min", "out of range", "--set");
   expect_error(kBase, {"repulsion.tau_inv=0"}, "effects[1].tau_inv", "out of range", "--set");
-  expect_error(kBase, {"integrator.sweep_tol=nan"}, "integrator.sweep_tol", "out of range", "--set");
+  expect_error(kBase, {"integrator.sweep_tol=nan"}, "integrator.sweep_tol", "out of range",
+               "--set");
 }
 
 TEST(Scene, InconsistentValues) {
-  expect_error(kBase, {"box.periodic=[true, true, true]"}, "box.periodic", "fully periodic", "--set");
+  expect_error(kBase, {"box.periodic=[true, true, true]"}, "box.periodic", "fully periodic",
+               "--set");
   expect_error(kBase, {"lubrication.h_min=0.6"}, "effects[0].h_min", "smaller than h_cut", "--set");
   expect_error(kBase, {"lubrication.h_cut=1.5"}, "effects[0].h_cut", "h_cut <= a", "--set");
   expect_error(kBase, {"box.length=[5.0, 5.0, 10.0]"}, "box.length", "enlarge the box");
@@ -166,10 +169,15 @@ TEST(Cli, BadInputExitsNonZeroWithMessage) {
   EXPECT_NE(out.find("gdot* = 6 pi eta0 a^2 gdot / F0"), std::string::npos);
   EXPECT_NE(run("validate no_such_case", out), 0);
   // a short run writes its outputs; forces writes JSON with every component
-  EXPECT_EQ(run("run --out " + dir + "/r --set run.strain=0.005 --set run.transient_strain=0 "
-                "--set output.progress=false", out), 0) << out;
+  EXPECT_EQ(run("run --out " + dir +
+                    "/r --set run.strain=0.005 --set run.transient_strain=0 "
+                    "--set output.progress=false",
+                out),
+            0)
+      << out;
   EXPECT_NE(out.find("eta_r = "), std::string::npos) << out;
-  for (const char* f : {"summary.json", "timeseries.csv", "gap_samples.csv", "eta_r_vs_strain.svg"}) {
+  for (const char* f :
+       {"summary.json", "timeseries.csv", "gap_samples.csv", "eta_r_vs_strain.svg"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/r/" + f)) << f;
   }
   std::ifstream sj(dir + "/r/summary.json");

@@ -40,15 +40,24 @@ class SphereFiles : public ::testing::Test {
   fs::path dir_;
 };
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 bool same_bits(const Vec3& a, const Vec3& b) {
   return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
 }
 
 // Values that a short or locale-dependent format would not give back exactly.
 Spheres tricky_spheres() {
-  const double vals[] = {0.1,      1.0 / 3.0, -0.0,          1e-300, 4.9406564584124654e-324,
-                         1.7976931348623157e308, 3.141592653589793, -2.5e-17, 123456789.123456789,
+  const double vals[] = {0.1,
+                         1.0 / 3.0,
+                         -0.0,
+                         1e-300,
+                         4.9406564584124654e-324,
+                         1.7976931348623157e308,
+                         3.141592653589793,
+                         -2.5e-17,
+                         123456789.123456789,
                          -7.0};
   Spheres s;
   for (int i = 0; i < 23; ++i) {
@@ -255,7 +264,8 @@ TEST_F(SphereFiles, LammpsWithoutVelocitiesAndStyleComment) {
 }
 
 TEST_F(SphereFiles, LammpsErrors) {
-  const std::string head = "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n\n";
+  const std::string head =
+      "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n\n";
   // Line numbers below: "Atoms # sphere" is line 9, its data starts at line 11.
   const std::string atoms_kw = "Atoms # sphere\n\n";
   const std::string a1 = "1 1 1.0 1.0 1 1 1\n", a2 = "2 1 1.0 1.0 3 3 3\n";
@@ -281,13 +291,18 @@ TEST_F(SphereFiles, LammpsErrors) {
   // Count mismatch: fewer lines than declared (at EOF and before the next section), and more.
   {
     const std::string p = write("c1.data", head + atoms_kw + a1);
-    expect_input_error([&] { read_lammps_data(p); }, p, "Atoms", "has 1 data line(s) but the header declares 2");
-    const std::string q = write("c2.data", head + atoms_kw + a1 + "\nVelocities\n\n1 0 0 0 0 0 0\n");
-    expect_input_error([&] { read_lammps_data(q); }, q, "Atoms", "has 1 data line(s) but the header declares 2");
+    expect_input_error([&] { read_lammps_data(p); }, p, "Atoms",
+                       "has 1 data line(s) but the header declares 2");
+    const std::string q =
+        write("c2.data", head + atoms_kw + a1 + "\nVelocities\n\n1 0 0 0 0 0 0\n");
+    expect_input_error([&] { read_lammps_data(q); }, q, "Atoms",
+                       "has 1 data line(s) but the header declares 2");
     const std::string r = write("c3.data", head + atoms_kw + a1 + a2 + "3 1 1.0 1.0 5 5 5\n");
     expect_input_error([&] { read_lammps_data(r); }, r, "line 13", "more lines than");
-    const std::string v = write("c4.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n");
-    expect_input_error([&] { read_lammps_data(v); }, v, "Velocities", "has 1 data line(s) but the header declares 2");
+    const std::string v =
+        write("c4.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n");
+    expect_input_error([&] { read_lammps_data(v); }, v, "Velocities",
+                       "has 1 data line(s) but the header declares 2");
   }
   // Bad lines: non-numeric, non-finite, bad ID or type, bad image flag.
   {
@@ -301,7 +316,8 @@ TEST_F(SphereFiles, LammpsErrors) {
     expect_input_error([&] { read_lammps_data(t); }, t, "Atoms, line 12", "atom-type '2'");
     const std::string u = write("b5.data", head + atoms_kw + a1 + "2 1 1.0 1.0 3 3 3 0 0.5 0\n");
     expect_input_error([&] { read_lammps_data(u); }, u, "Atoms, line 12", "image flag");
-    const std::string w = write("b6.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n2 0 x 0 0 0 0\n");
+    const std::string w = write(
+        "b6.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n2 0 x 0 0 0 0\n");
     expect_input_error([&] { read_lammps_data(w); }, w, "Velocities, line 17", "vy 'x'");
     const std::string d = write("b7.data", head + atoms_kw + a1 + "2 1 1.0 -1.0 3 3 3\n");
     expect_input_error([&] { read_lammps_data(d); }, d, "Atoms, line 12", "density > 0");
@@ -309,11 +325,15 @@ TEST_F(SphereFiles, LammpsErrors) {
   // Duplicated IDs (Atoms and Velocities), and velocities of unknown atoms.
   {
     const std::string p = write("d1.data", head + atoms_kw + a1 + "1 1 1.0 1.0 3 3 3\n");
-    expect_input_error([&] { read_lammps_data(p); }, p, "Atoms, line 12", "duplicated (first on line 11)");
-    const std::string q = write("d2.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n2 0 0 0 0 0 0\n2 0 0 0 0 0 0\n");
+    expect_input_error([&] { read_lammps_data(p); }, p, "Atoms, line 12",
+                       "duplicated (first on line 11)");
+    const std::string q = write(
+        "d2.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n2 0 0 0 0 0 0\n2 0 0 0 0 0 0\n");
     expect_input_error([&] { read_lammps_data(q); }, q, "Velocities, line 17", "duplicated");
-    const std::string r = write("d3.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n5 0 0 0 0 0 0\n");
-    expect_input_error([&] { read_lammps_data(r); }, r, "Velocities, line 17", "not in the Atoms section");
+    const std::string r = write(
+        "d3.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0 0 0 0\n5 0 0 0 0 0 0\n");
+    expect_input_error([&] { read_lammps_data(r); }, r, "Velocities, line 17",
+                       "not in the Atoms section");
   }
   // diameter <= 0.
   for (const char* bad : {"0", "-2"}) {
@@ -321,21 +341,28 @@ TEST_F(SphereFiles, LammpsErrors) {
     expect_input_error([&] { read_lammps_data(p); }, p, "Atoms, line 12", "diameter > 0");
   }
   // Column count other than 7 or 10.
-  for (const char* bad : {"2 1 1.0 1.0 3 3\n", "2 1 1.0 1.0 3 3 3 0\n", "2 1 1.0 1.0 3 3 3 0 0 0 0\n"}) {
+  for (const char* bad :
+       {"2 1 1.0 1.0 3 3\n", "2 1 1.0 1.0 3 3 3 0\n", "2 1 1.0 1.0 3 3 3 0 0 0 0\n"}) {
     const std::string p = write("col.data", head + atoms_kw + a1 + bad);
     expect_input_error([&] { read_lammps_data(p); }, p, "Atoms, line 12", "expected 7 columns");
   }
   {
-    const std::string p = write("vcol.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0\n2 0 0 0\n");
-    expect_input_error([&] { read_lammps_data(p); }, p, "Velocities, line 16", "expected 7 columns");
+    const std::string p =
+        write("vcol.data", head + atoms_kw + a1 + a2 + "\nVelocities\n\n1 0 0 0\n2 0 0 0\n");
+    expect_input_error([&] { read_lammps_data(p); }, p, "Velocities, line 16",
+                       "expected 7 columns");
   }
   // Triclinic box, unsupported header line, bad box bounds.
   {
-    const std::string p = write("tri.data", "title\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 1 0 xy xz yz\n" + atoms_kw + a1 + a2);
+    const std::string p =
+        write("tri.data",
+              "title\n2 atoms\n1 atom types\n0 10 xlo xhi\n0 1 0 xy xz yz\n" + atoms_kw + a1 + a2);
     expect_input_error([&] { read_lammps_data(p); }, p, "header line 5", "triclinic");
-    const std::string q = write("hdr.data", "title\n2 atoms\n1 atom types\n3 bonds\n" + atoms_kw + a1 + a2);
+    const std::string q =
+        write("hdr.data", "title\n2 atoms\n1 atom types\n3 bonds\n" + atoms_kw + a1 + a2);
     expect_input_error([&] { read_lammps_data(q); }, q, "header line 4", "unsupported header line");
-    const std::string r = write("box.data", "title\n2 atoms\n1 atom types\n5 1 xlo xhi\n" + atoms_kw + a1 + a2);
+    const std::string r =
+        write("box.data", "title\n2 atoms\n1 atom types\n5 1 xlo xhi\n" + atoms_kw + a1 + a2);
     expect_input_error([&] { read_lammps_data(r); }, r, "header line 4", "xlo < xhi");
   }
   // Unknown section, other atom style, a second Atoms section.

@@ -29,7 +29,8 @@ CaseResult check_true(const std::string& name, const std::string& metric, bool o
 
 CaseResult report(const std::string& name, const std::string& metric, double value,
                   double reference, const std::string& detail) {
-  return CaseResult{name, metric, value, reference, std::nan(""), true, 0.0, "report only: " + detail};
+  return CaseResult{name,         metric, value, reference,
+                    std::nan(""), true,   0.0,   "report only: " + detail};
 }
 
 }  // namespace sphlub

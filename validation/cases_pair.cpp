@@ -1,7 +1,7 @@
 // Validation cases on one or two spheres: resistance formulas, overdamped approach, stability.
+#include <fmt/format.h>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
@@ -21,8 +21,8 @@ struct PairEval {
   Vec3 f0, t0, t1;
   double gap;  // the gap as the code computes it from the positions (round-off included)
 };
-PairEval eval_pair(const Lubrication& lub, double s, const Vec3& v0, const Vec3& v1,
-                   const Vec3& w0, const Vec3& w1) {
+PairEval eval_pair(const Lubrication& lub, double s, const Vec3& v0, const Vec3& v1, const Vec3& w0,
+                   const Vec3& w1) {
   Geometry geo;
   geo.box.length = Vec3(50, 50, 50);
   Spheres sp;
@@ -77,7 +77,8 @@ std::vector<CaseResult> case_two_sphere_resistance(bool /*quick*/, const std::st
     for (double s_nominal : gaps) {
       double s = s_nominal;
       // squeeze: spheres approaching at relative speed V = 1 along the line of centres
-      const PairEval e = eval_pair(lub, s_nominal, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0), Vec3::Zero(), Vec3::Zero());
+      const PairEval e =
+          eval_pair(lub, s_nominal, Vec3(0.5, 0, 0), Vec3(-0.5, 0, 0), Vec3::Zero(), Vec3::Zero());
       s = e.gap;  // formula at the gap the code sees: the check is of the formula, not of round-off
       const double expect_sq = six_pi * (std::string(model) == "squeeze"
                                              ? 1.0 / (4.0 * s)
@@ -87,11 +88,13 @@ std::vector<CaseResult> case_two_sphere_resistance(bool /*quick*/, const std::st
           std::max(std::string(model) == "squeeze" ? worst_sq : worst_sl, rel);
       if (std::string(model) == "ball_melrose") {
         // shear: sliding along y at relative surface speed 1, no spin
-        const PairEval t = eval_pair(lub, s, Vec3(0, 0.5, 0), Vec3(0, -0.5, 0), Vec3::Zero(), Vec3::Zero());
+        const PairEval t =
+            eval_pair(lub, s, Vec3(0, 0.5, 0), Vec3(0, -0.5, 0), Vec3::Zero(), Vec3::Zero());
         const double expect_sh = six_pi * (1.0 / 6.0) * std::log(1.0 / s);
         worst_sh = std::max(worst_sh, std::abs(-t.f0.y() - expect_sh) / expect_sh);
         // pump: relative spin about y, no translation; torque beyond the contact-force torque
-        const PairEval w = eval_pair(lub, s, Vec3::Zero(), Vec3::Zero(), Vec3(0, 1, 0), Vec3::Zero());
+        const PairEval w =
+            eval_pair(lub, s, Vec3::Zero(), Vec3::Zero(), Vec3(0, 1, 0), Vec3::Zero());
         const double a_sh = six_pi * (1.0 / 6.0) * std::log(1.0 / s);
         // contact point of sphere 0 is x_l = +a e_x (towards sphere 1); its surface velocity
         // w0 x x_l gives the shear force -a_sh u at x_l and the torque x_l x F
@@ -114,32 +117,40 @@ std::vector<CaseResult> case_two_sphere_resistance(bool /*quick*/, const std::st
       ForceComponent c;
       c.reset(1);
       lub.compute(geo, sp, {}, c);
-      const double expect = six_pi * (std::string(model) == "squeeze" ? 1.0 / dd : 1.0 / dd + 0.2 * std::log(1.0 / dd));
+      const double expect =
+          six_pi *
+          (std::string(model) == "squeeze" ? 1.0 / dd : 1.0 / dd + 0.2 * std::log(1.0 / dd));
       worst_wall = std::max(worst_wall, std::abs(c.force[0].z() - expect) / expect);
     }
   }
-  const std::string how = "max relative error over gaps 1e-4..0.5 a vs the formula of physics.md 3.1";
+  const std::string how =
+      "max relative error over gaps 1e-4..0.5 a vs the formula of physics.md 3.1";
   rows.push_back(check_abs(name, "squeeze 6pi eta a/(4 xi)", worst_sq, 0.0, 1e-12, how));
   rows.push_back(check_abs(name, "squeeze+log +(9/40) ln(1/xi)", worst_sl, 0.0, 1e-12, how));
   rows.push_back(check_abs(name, "ball_melrose shear (1/6) ln(1/xi)", worst_sh, 0.0, 1e-12, how));
-  rows.push_back(check_abs(name, "ball_melrose pump 8pi a^3 (3/160) ln", worst_pu, 0.0, 1e-12, how));
+  rows.push_back(
+      check_abs(name, "ball_melrose pump 8pi a^3 (3/160) ln", worst_pu, 0.0, 1e-12, how));
   rows.push_back(check_abs(name, "sphere-wall a/d + (1/5) ln(a/d)", worst_wall, 0.0, 1e-12, how));
   // the exact series against the table of physics.md 4.2 (computed there independently)
   const double table_s[] = {1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01, 0.005, 0.001};
-  const double table_f[] = {1.0193, 1.3862, 2.3128, 3.7066, 6.3556, 14.057, 26.711, 51.866, 252.227};
+  const double table_f[] = {1.0193, 1.3862, 2.3128, 3.7066, 6.3556,
+                            14.057, 26.711, 51.866, 252.227};
   double worst = 0.0;
   for (int k = 0; k < 9; ++k) {
-    worst = std::max(worst, std::abs(two_sphere_squeeze_exact(table_s[k]) - table_f[k]) / table_f[k]);
+    worst =
+        std::max(worst, std::abs(two_sphere_squeeze_exact(table_s[k]) - table_f[k]) / table_f[k]);
   }
-  rows.push_back(check_abs(name, "exact series vs table (9 gaps)", worst, 0.0, 1e-4,
-                           "bispherical series (reference/exact_resistance) vs physics.md 4.2, 5 digits"));
+  rows.push_back(
+      check_abs(name, "exact series vs table (9 gaps)", worst, 0.0, 1e-4,
+                "bispherical series (reference/exact_resistance) vs physics.md 4.2, 5 digits"));
   // deviation of each model from the exact value per gap (reported)
   for (double s : {0.5, 0.1, 0.01, 0.001}) {
     const double ex = two_sphere_squeeze_exact(s);
-    rows.push_back(report(name, fmt::format("squeeze/exact at s = {}", s), (1.0 / (4.0 * s)) / ex, 1.0,
-                          "model F / exact F"));
+    rows.push_back(report(name, fmt::format("squeeze/exact at s = {}", s), (1.0 / (4.0 * s)) / ex,
+                          1.0, "model F / exact F"));
     rows.push_back(report(name, fmt::format("squeeze+log/exact at s = {}", s),
-                          (1.0 / (4.0 * s) + 0.225 * std::log(1.0 / s)) / ex, 1.0, "model F / exact F"));
+                          (1.0 / (4.0 * s) + 0.225 * std::log(1.0 / s)) / ex, 1.0,
+                          "model F / exact F"));
   }
   return rows;
 }
@@ -161,7 +172,8 @@ type = "lubrication"
 model = "squeeze"
 h_cut = 1.0
 h_min = 1e-6
-)", dt, steps));
+)",
+                                                 dt, steps));
   sc.effects.push_back(std::make_shared<ConstantForce>(0, 1, Vec3(F, 0, 0)));
   Spheres sp;
   sp.add(Vec3(10.0 - 1.0 - 0.5 * s0, 10, 10), 1.0, density);
@@ -172,13 +184,14 @@ h_min = 1e-6
     sim.step();
     const double s = (sim.spheres().x[1] - sim.spheres().x[0]).norm() - 2.0;
     const double t = sim.time();
-    if (t > 0.05 * T) worst = std::max(worst, std::abs(s - s0 * std::exp(-t / T)) / (s0 * std::exp(-t / T)));
+    if (t > 0.05 * T)
+      worst = std::max(worst, std::abs(s - s0 * std::exp(-t / T)) / (s0 * std::exp(-t / T)));
   }
   const double tau_inertia = m_r / (6.0 * kPi / 4.0 / s0);
   rows.push_back(check_abs(name, "max rel. gap error, s/a 0.2 -> 0.02", worst, 0.0, 0.01,
                            "vs s0 exp(-t F/(6 pi eta a^2/4)) (overdamped squeeze)"));
-  rows.push_back(check_true(name, fmt::format("dt / explicit limit = {:.0f} >= 10", factor), factor >= 10.0,
-                            "explicit limit 2 m_r/a_sq at the smallest gap"));
+  rows.push_back(check_true(name, fmt::format("dt / explicit limit = {:.0f} >= 10", factor),
+                            factor >= 10.0, "explicit limit 2 m_r/a_sq at the smallest gap"));
   rows.push_back(check_true(name, fmt::format("Stokes number {:.1e} <= 1e-3", tau_inertia / T),
                             tau_inertia / T <= 1e-3, "m_r/a_sq(s0) over the approach time"));
   return rows;
@@ -228,7 +241,8 @@ dt = {}
 steps = {}
 [output]
 progress = false
-)", density, dt, steps));
+)",
+                                            density, dt, steps));
   sc.effects.push_back(std::make_shared<ConstantForce>(0, -1, Vec3(0, 0, -F)));
   Spheres sp;
   sp.add(Vec3(5, 5, 1.0 + d0), 1.0, density);
@@ -242,8 +256,8 @@ progress = false
   }
   rows.push_back(check_abs(name, "max rel. gap error, d/a 0.2 -> 0.02", worst, 0.0, 0.01,
                            "vs the integrated law 6 pi eta a U [a/d + (1/5) ln(a/d)] = F"));
-  rows.push_back(check_true(name, fmt::format("dt / explicit limit = {:.0f} >= 10", factor), factor >= 10.0,
-                            "explicit limit 2 m/a_n at the smallest gap"));
+  rows.push_back(check_true(name, fmt::format("dt / explicit limit = {:.0f} >= 10", factor),
+                            factor >= 10.0, "explicit limit 2 m/a_n at the smallest gap"));
   return rows;
 }
 
@@ -306,13 +320,17 @@ tau_inv = 1e-3
   std::string why_s, why_e;
   run("splitting", g_s, e_s, f_s, why_s);
   run("explicit", g_e, e_e, f_e, why_e);
-  rows.push_back(check_true(name, fmt::format("splitting: finite, min gap {:.2e} > 0", g_s), f_s && g_s > 0.0,
-                            fmt::format("dt = 100 x explicit limit {:.3e}; V = {} each; {}", dt_explicit, V, why_s)));
-  rows.push_back(check_abs(name, "splitting: max KE gain in a lubrication update", std::max(e_s, 0.0), 0.0, 1e-12,
-                           "relative kinetic-energy change over each implicit update must be <= 0"));
+  rows.push_back(check_true(
+      name, fmt::format("splitting: finite, min gap {:.2e} > 0", g_s), f_s && g_s > 0.0,
+      fmt::format("dt = 100 x explicit limit {:.3e}; V = {} each; {}", dt_explicit, V, why_s)));
+  rows.push_back(
+      check_abs(name, "splitting: max KE gain in a lubrication update", std::max(e_s, 0.0), 0.0,
+                1e-12, "relative kinetic-energy change over each implicit update must be <= 0"));
   const bool explicit_failed = !f_e || g_e <= 0.0 || e_e > 1e-9;
-  rows.push_back(check_true(name, "explicit at the same dt fails (expected)", explicit_failed,
-                            fmt::format("explicit: finite {}, min gap {:.3e}, energy gain {:.3e} {}", f_e, g_e, e_e, why_e)));
+  rows.push_back(
+      check_true(name, "explicit at the same dt fails (expected)", explicit_failed,
+                 fmt::format("explicit: finite {}, min gap {:.3e}, energy gain {:.3e} {}", f_e, g_e,
+                             e_e, why_e)));
   return rows;
 }
 

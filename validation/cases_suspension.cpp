@@ -1,7 +1,7 @@
 // Validation cases on sheared or periodic suspensions.
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 
 #include "core/constants.hpp"
@@ -81,7 +81,8 @@ RunResult run_shear(const std::string& name, const ShearSpec& spec, const std::s
 std::vector<CaseResult> case_dense_shear_stability(bool quick, const std::string& out_dir) {
   const std::string name = "dense_shear_stability";
   std::vector<CaseResult> rows;
-  std::vector<double> rates = quick ? std::vector<double>{10, 1e2} : std::vector<double>{10, 1e2, 1e3, 1e4};
+  std::vector<double> rates =
+      quick ? std::vector<double>{10, 1e2} : std::vector<double>{10, 1e2, 1e3, 1e4};
   for (double g : rates) {
     ShearSpec s;
     s.length = quick ? 7.0 : 9.0;
@@ -102,8 +103,9 @@ std::vector<CaseResult> case_dense_shear_stability(bool quick, const std::string
     rows.push_back(check_true(name, fmt::format("gdot*={:g}: finite run, eta_r {:.3g}", g, r.eta_r),
                               ok && std::isfinite(r.eta_r), why));
     RepulsionParams rp;
-    rows.push_back(check_true(name, fmt::format("gdot*={:g}: min gap {:.2e} >= s_min {:.0e}", g, r.min_gap, rp.s_min),
-                              ok && r.min_gap >= rp.s_min, "no overlap below the repulsion's s_min"));
+    rows.push_back(check_true(
+        name, fmt::format("gdot*={:g}: min gap {:.2e} >= s_min {:.0e}", g, r.min_gap, rp.s_min),
+        ok && r.min_gap >= rp.s_min, "no overlap below the repulsion's s_min"));
     rows.push_back(check_abs(name, fmt::format("gdot*={:g}: momentum balance residual", g),
                              ok ? r.momentum_residual : 1.0, 0.0, 1e-10,
                              "|P_end - P_0 + sum dt F_walls| / sum dt |F_walls|"));
@@ -131,15 +133,18 @@ dt = 1e-3
 steps = {}
 [output]
 progress = false
-)", quick ? 300 : 3000));
+)",
+                                            quick ? 300 : 3000));
   Simulation sim(sc);
   const Vec3 p0 = total_momentum(sim.spheres());
   double scale = 0.0;
-  for (std::size_t i = 0; i < sim.spheres().size(); ++i) scale += sim.spheres().mass[i] * sim.spheres().v[i].norm();
+  for (std::size_t i = 0; i < sim.spheres().size(); ++i)
+    scale += sim.spheres().mass[i] * sim.spheres().v[i].norm();
   for (long k = 0; k < sim.derived().steps; ++k) sim.step();
   const double drift = (total_momentum(sim.spheres()) - p0).norm() / scale;
   return {check_abs(name, "|P_end - P_0| / sum m|v_0|", drift, 0.0, 1e-12,
-                    fmt::format("{} spheres, {} steps, ball_melrose + repulsion", sim.derived().n, sim.derived().steps))};
+                    fmt::format("{} spheres, {} steps, ball_melrose + repulsion", sim.derived().n,
+                                sim.derived().steps))};
 }
 
 std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_dir) {
@@ -160,10 +165,10 @@ std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_
   m0.m = 0.0;
   const RunResult r_inf = run_shear(name, inf, "", "");
   const RunResult r_m0 = run_shear(name, m0, "", "");
-  rows.push_back(check_abs(name, "gdot_c = inf: eta_r - eta_r(newtonian)", r_inf.eta_r - newt.eta_r, 0.0, 0.0,
-                           "must be identical (bitwise)"));
-  rows.push_back(check_abs(name, "m = 0: eta_r - eta_r(newtonian)", r_m0.eta_r - newt.eta_r, 0.0, 0.0,
-                           "must be identical (bitwise)"));
+  rows.push_back(check_abs(name, "gdot_c = inf: eta_r - eta_r(newtonian)", r_inf.eta_r - newt.eta_r,
+                           0.0, 0.0, "must be identical (bitwise)"));
+  rows.push_back(check_abs(name, "m = 0: eta_r - eta_r(newtonian)", r_m0.eta_r - newt.eta_r, 0.0,
+                           0.0, "must be identical (bitwise)"));
   // (b) thinning: gdot_c*/gdot* = 10, m = 0.35 at phi = 0.4 lowers eta_r by > 3 standard errors
   ShearSpec n2;
   n2.length = quick ? 10.0 : 12.0;
@@ -176,10 +181,12 @@ std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_
   const RunResult rn = run_shear(name, n2, out_dir, "newtonian");
   const RunResult rt = run_shear(name, t2, out_dir, "thinning");
   const double err = std::sqrt(rn.eta_r_err * rn.eta_r_err + rt.eta_r_err * rt.eta_r_err);
-  CaseResult c = check_true(name, fmt::format("eta_r newtonian {:.3f}+-{:.3f} > thinning {:.3f}+-{:.3f} by > 3 sigma",
-                                              rn.eta_r, rn.eta_r_err, rt.eta_r, rt.eta_r_err),
-                            rn.eta_r - rt.eta_r > 3.0 * err,
-                            fmt::format("difference {:.4f}, 3 sigma = {:.4f}", rn.eta_r - rt.eta_r, 3.0 * err));
+  CaseResult c = check_true(
+      name,
+      fmt::format("eta_r newtonian {:.3f}+-{:.3f} > thinning {:.3f}+-{:.3f} by > 3 sigma", rn.eta_r,
+                  rn.eta_r_err, rt.eta_r, rt.eta_r_err),
+      rn.eta_r - rt.eta_r > 3.0 * err,
+      fmt::format("difference {:.4f}, 3 sigma = {:.4f}", rn.eta_r - rt.eta_r, 3.0 * err));
   c.value = (rn.eta_r - rt.eta_r) / err;
   c.reference = 3.0;
   rows.push_back(c);
@@ -213,7 +220,8 @@ std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_
 std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out_dir) {
   const std::string name = "ld_viscosity_phi";
   std::vector<CaseResult> rows;
-  const std::vector<double> phis = quick ? std::vector<double>{0.3, 0.4} : std::vector<double>{0.3, 0.4, 0.45};
+  const std::vector<double> phis =
+      quick ? std::vector<double>{0.3, 0.4} : std::vector<double>{0.3, 0.4, 0.45};
   std::vector<double> eta, err;
   PlotSpec plot;
   plot.title = "lubrication dynamics eta_r(phi), Newtonian, h_cut = 0.5 a, gdot* = 10";
@@ -233,8 +241,10 @@ std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out
     const RunResult r = run_shear(name, s, out_dir, fmt::format("phi_{}", phi));
     const double kdv = std::pow(1.0 - phi / 0.63, -2.5 * 0.63);
     const double zv = std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0);
-    rows.push_back(report(name, fmt::format("phi={}: eta_r {:.3f}+-{:.3f} / Krieger-Dougherty", phi, r.eta_r, r.eta_r_err),
-                          r.eta_r / kdv, 1.0, "physics.md 4.3, phi_m = 0.63; LD cut-off h_cut = 0.5 a"));
+    rows.push_back(report(
+        name,
+        fmt::format("phi={}: eta_r {:.3f}+-{:.3f} / Krieger-Dougherty", phi, r.eta_r, r.eta_r_err),
+        r.eta_r / kdv, 1.0, "physics.md 4.3, phi_m = 0.63; LD cut-off h_cut = 0.5 a"));
     rows.push_back(report(name, fmt::format("phi={}: eta_r / Zarraga fit", phi), r.eta_r / zv, 1.0,
                           "exp(-2.34 phi)(1 - phi/0.62)^-3"));
     eta.push_back(r.eta_r);
@@ -254,7 +264,8 @@ std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out
   rows.push_back(check_true(name, "eta_r increases with phi", mono, "physical requirement"));
   bool above = true;
   for (std::size_t k = 0; k < eta.size(); ++k) above = above && eta[k] > 1.0 + 2.5 * phis[k];
-  rows.push_back(check_true(name, "eta_r above Einstein 1 + 2.5 phi", above, "lubrication adds to the dilute limit"));
+  rows.push_back(check_true(name, "eta_r above Einstein 1 + 2.5 phi", above,
+                            "lubrication adds to the dilute limit"));
   if (!out_dir.empty()) {
     plot.series = {sim_s, kd, zh};
     std::filesystem::create_directories(out_dir + "/" + name);

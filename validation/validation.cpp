@@ -1,8 +1,8 @@
 #include "validation/validation.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 
@@ -45,7 +45,8 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
       if (n == c.name) found = &c;
     if (!found) {
       std::string all;
-      for (const ValidationCase& c : validation_cases()) all += std::string(all.empty() ? "" : ", ") + c.name;
+      for (const ValidationCase& c : validation_cases())
+        all += std::string(all.empty() ? "" : ", ") + c.name;
       std::cerr << "sphlub: error: unknown validation case '" << n << "'; allowed: " << all << "\n";
       return 2;
     }
@@ -66,7 +67,8 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
       f.passed = false;
       r.push_back(f);
     }
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (CaseResult& x : r) {
       if (x.wall_seconds == 0.0) x.wall_seconds = secs / static_cast<double>(r.size());
       rows.push_back(x);
@@ -82,20 +84,23 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
                              r.wall_seconds);
     if (!r.detail.empty() && !r.passed) std::cout << "    " << r.detail << "\n";
   }
-  std::cout << fmt::format("{} of {} checks passed\n",
-                           std::count_if(rows.begin(), rows.end(), [](auto& r) { return r.passed; }),
-                           rows.size());
+  std::cout << fmt::format(
+      "{} of {} checks passed\n",
+      std::count_if(rows.begin(), rows.end(), [](auto& r) { return r.passed; }), rows.size());
   if (!json.empty()) {
     std::string j = "{\"cases\":[";
     for (std::size_t k = 0; k < rows.size(); ++k) {
       const CaseResult& r = rows[k];
-      j += std::string(k ? ",\n" : "\n") + "{\"name\":" + json_string(r.name) + ",\"metric\":" +
-           json_string(r.metric) + ",\"value\":" + json_number(r.value) + ",\"reference\":" +
-           json_number(r.reference) + ",\"tolerance\":" + json_number(r.tolerance) +
-           ",\"passed\":" + (r.passed ? "true" : "false") + ",\"wall_seconds\":" +
-           json_number(r.wall_seconds) + ",\"detail\":" + json_string(r.detail) + "}";
+      j += std::string(k ? ",\n" : "\n") + "{\"name\":" + json_string(r.name) +
+           ",\"metric\":" + json_string(r.metric) + ",\"value\":" + json_number(r.value) +
+           ",\"reference\":" + json_number(r.reference) +
+           ",\"tolerance\":" + json_number(r.tolerance) +
+           ",\"passed\":" + (r.passed ? "true" : "false") +
+           ",\"wall_seconds\":" + json_number(r.wall_seconds) +
+           ",\"detail\":" + json_string(r.detail) + "}";
     }
-    j += std::string("\n],\"quick\":") + (quick ? "true" : "false") + ",\"passed\":" + (all ? "true" : "false") + "}\n";
+    j += std::string("\n],\"quick\":") + (quick ? "true" : "false") +
+         ",\"passed\":" + (all ? "true" : "false") + "}\n";
     std::ofstream out(json);
     if (!out) {
       std::cerr << "sphlub: error: " << json << ": key '--json': cannot open for writing\n";

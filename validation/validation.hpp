@@ -8,14 +8,14 @@
 namespace sphlub {
 
 struct CaseResult {
-  std::string name;       // case name (one case may report several metrics)
-  std::string metric;     // what is compared
-  double value = 0.0;     // measured
-  double reference = 0.0; // expected
-  double tolerance = 0.0; // allowed |value - reference| (or bound, see detail)
+  std::string name;        // case name (one case may report several metrics)
+  std::string metric;      // what is compared
+  double value = 0.0;      // measured
+  double reference = 0.0;  // expected
+  double tolerance = 0.0;  // allowed |value - reference| (or bound, see detail)
   bool passed = false;
   double wall_seconds = 0.0;
-  std::string detail;     // provenance of the reference, how the tolerance is applied
+  std::string detail;  // provenance of the reference, how the tolerance is applied
 };
 
 struct ValidationCase {

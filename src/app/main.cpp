@@ -1,7 +1,7 @@
 // sphlub command-line interface: run, describe, forces, validate.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <exception>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 

@@ -39,16 +39,15 @@ void DescribeVisitor::text(const char* key, std::string& x, const char* doc) {
   info.push_back({prefix_ + key, "\"" + x + "\"", "", "-", doc});
 }
 void DescribeVisitor::vector3(const char* key, Vec3& x, const char* dim, const char* doc, Range) {
-  info.push_back({prefix_ + key,
-                  "[" + format_number(x[0]) + ", " + format_number(x[1]) + ", " +
-                      format_number(x[2]) + "]",
-                  "", dim, doc});
+  info.push_back(
+      {prefix_ + key,
+       "[" + format_number(x[0]) + ", " + format_number(x[1]) + ", " + format_number(x[2]) + "]",
+       "", dim, doc});
 }
 void DescribeVisitor::bool3(const char* key, std::array<bool, 3>& x, const char* doc) {
   auto b = [](bool v) { return v ? "true" : "false"; };
-  info.push_back({prefix_ + key,
-                  std::string("[") + b(x[0]) + ", " + b(x[1]) + ", " + b(x[2]) + "]", "", "-",
-                  doc});
+  info.push_back({prefix_ + key, std::string("[") + b(x[0]) + ", " + b(x[1]) + ", " + b(x[2]) + "]",
+                  "", "-", doc});
 }
 
 }  // namespace sphlub

@@ -25,7 +25,6 @@ struct ParamInfo {
   std::string doc;        // one line
 };
 
-
 // Allowed interval of a number; open or closed at each end.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -34,7 +33,9 @@ struct Range {
   bool hi_open = false;
 
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range non_negative() {
+    return {0.0, std::numeric_limits<double>::infinity(), false, false};
+  }
   static Range closed(double a, double b) { return {a, b, false, false}; }
   bool contains(double x) const {
     if (!std::isfinite(x) && std::isfinite(lo) && std::isfinite(hi)) return false;

@@ -1,6 +1,7 @@
 // The rigid spheres: one array per field (structure of arrays).
 // Units: lengths in a, velocities in a F0/(eta0 a^2) (i.e. a per time unit eta0 a^2/F0),
-// angular velocities in F0/(eta0 a^2), masses in eta0^2 a^3/F0, moments of inertia in eta0^2 a^5/F0.
+// angular velocities in F0/(eta0 a^2), masses in eta0^2 a^3/F0, moments of inertia in eta0^2
+// a^5/F0.
 #pragma once
 #include <cstddef>
 #include <vector>
@@ -10,9 +11,9 @@
 namespace sphlub {
 
 struct Spheres {
-  std::vector<Vec3> x;       // centre position
-  std::vector<Vec3> v;       // centre velocity
-  std::vector<Vec3> omega;   // angular velocity
+  std::vector<Vec3> x;      // centre position
+  std::vector<Vec3> v;      // centre velocity
+  std::vector<Vec3> omega;  // angular velocity
   std::vector<double> radius;
   std::vector<double> mass;
   std::vector<double> inertia;  // moment of inertia (2/5) m a^2 for a solid sphere

@@ -20,8 +20,8 @@ namespace sphlub {
 // Force, torque and stress written by one effect.
 struct ForceComponent {
   std::string name;
-  std::vector<Vec3> force;    // on each sphere, units F0
-  std::vector<Vec3> torque;   // on each sphere, units F0 a
+  std::vector<Vec3> force;                                     // on each sphere, units F0
+  std::vector<Vec3> torque;                                    // on each sphere, units F0 a
   std::array<Vec3, 2> wall_force{Vec3::Zero(), Vec3::Zero()};  // by the spheres ON wall 0/1
   Mat3 virial = Mat3::Zero();  // sum over pairs of r_ij (x) F_ij, F_ij the force on i; units F0 a
   std::size_t pair_count = 0;  // pairs (and sphere-wall contacts) that interacted
@@ -72,7 +72,8 @@ class ImplicitPairEffect : public Effect {
   bool implicit() const override { return true; }
   // Caches the geometry of every interacting pair and sphere-wall contact for the current
   // positions; called once per step before the sweeps (positions do not change during them).
-  virtual void prepare(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) = 0;
+  virtual void prepare(const Geometry& geo, const Spheres& s,
+                       const std::vector<IndexPair>& pairs) = 0;
   // One Gauss-Seidel sweep over the prepared pairs and contacts with sub-step dt_sub: each
   // pair's velocities are replaced by the backward-Euler solution of that pair alone (momentum
   // conserving; a wall is an infinite-mass partner). Impulses divided by dt_total are

@@ -77,6 +77,8 @@ class SolventRheology {
 inline double shear_rate_from_star(double gdot_star, double eta0) {
   return gdot_star / (6.0 * kPi * eta0);
 }
-inline double shear_rate_to_star(double gdot, double eta0) { return 6.0 * kPi * eta0 * gdot; }
+inline double shear_rate_to_star(double gdot, double eta0) {
+  return 6.0 * kPi * eta0 * gdot;
+}
 
 }  // namespace sphlub

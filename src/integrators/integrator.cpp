@@ -92,7 +92,8 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
       if (!ff.effects[k]->implicit()) continue;
       static_cast<const ImplicitPairEffect&>(*ff.effects[k]).sweep(geo, s, dt_sub, dt, scratch_[k]);
     }
-    if (e_before > 0.0) energy_gain_ = std::max(energy_gain_, (kinetic_energy(s) - e_before) / e_before);
+    if (e_before > 0.0)
+      energy_gain_ = std::max(energy_gain_, (kinetic_energy(s) - e_before) / e_before);
   }
   return n;
 }

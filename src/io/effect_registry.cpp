@@ -20,7 +20,8 @@ std::shared_ptr<Effect> make_lubrication(TomlReader& r, const SolventRheology& r
 std::shared_ptr<Effect> make_repulsion(TomlReader& r, const SolventRheology&) {
   RepulsionParams p;
   p.visit(r);
-  if (p.s_min >= p.cutoff_tau * p.tau_inv) r.fail("s_min", "must be smaller than the cut-off gap cutoff_tau * tau_inv");
+  if (p.s_min >= p.cutoff_tau * p.tau_inv)
+    r.fail("s_min", "must be smaller than the cut-off gap cutoff_tau * tau_inv");
   return std::make_shared<Repulsion>(p);
 }
 
@@ -29,7 +30,8 @@ std::shared_ptr<Effect> make_repulsion(TomlReader& r, const SolventRheology&) {
 const std::vector<EffectEntry>& effect_registry() {
   static const std::vector<EffectEntry> registry = {
       {"lubrication", "pairwise and sphere-wall lubrication (implicit)", &make_lubrication},
-      {"repulsion", "short-range exponential repulsion F0 tau e^-tau s/(1 - e^-tau s)", &make_repulsion},
+      {"repulsion", "short-range exponential repulsion F0 tau e^-tau s/(1 - e^-tau s)",
+       &make_repulsion},
   };
   return registry;
 }

@@ -1,7 +1,7 @@
 // Minimal JSON text helpers for the outputs (no parsing).
 #pragma once
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <string>
 
 namespace sphlub {
@@ -10,11 +10,21 @@ inline std::string json_string(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      case '\r': o += "\\r"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
+      case '\r':
+        o += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           o += fmt::format("\\u{:04x}", static_cast<int>(c));

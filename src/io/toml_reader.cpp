@@ -6,13 +6,20 @@ namespace sphlub {
 
 std::string toml_type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -48,12 +55,12 @@ void TomlReader::number(const char* key, double& x, const char* dim, const char*
   if (!n) return;
   double v = 0.0;
   if (!as_double(*n, v)) {
-    fail(key, fmt::format("expected a number ({}; dimension {}), got {}", doc, dim,
-                          toml_type_name(*n)));
+    fail(key,
+         fmt::format("expected a number ({}; dimension {}), got {}", doc, dim, toml_type_name(*n)));
   }
   if (std::isnan(v) || !r.contains(v) || (std::isinf(v) && !std::isinf(r.hi))) {
-    fail(key, fmt::format("value {} out of range: allowed {} (dimension {}; {})",
-                          format_number(v), r.text(), dim, doc));
+    fail(key, fmt::format("value {} out of range: allowed {} (dimension {}; {})", format_number(v),
+                          r.text(), dim, doc));
   }
   x = v;
 }
@@ -65,8 +72,8 @@ void TomlReader::integer(const char* key, long& x, const char* dim, const char* 
   if (!i) fail(key, fmt::format("expected an integer ({}), got {}", doc, toml_type_name(*n)));
   const long v = static_cast<long>(i->get());
   if (!r.contains(static_cast<double>(v))) {
-    fail(key, fmt::format("value {} out of range: allowed {} (dimension {}; {})", v, r.text(),
-                          dim, doc));
+    fail(key, fmt::format("value {} out of range: allowed {} (dimension {}; {})", v, r.text(), dim,
+                          doc));
   }
   x = v;
 }
@@ -86,7 +93,9 @@ void TomlReader::choice(const char* key, std::string& x, std::initializer_list<c
   std::string list;
   for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + "\"" + a + "\"";
   auto s = n->as_string();
-  if (!s) fail(key, fmt::format("expected a string, one of {} ({}), got {}", list, doc, toml_type_name(*n)));
+  if (!s)
+    fail(key,
+         fmt::format("expected a string, one of {} ({}), got {}", list, doc, toml_type_name(*n)));
   for (const char* a : allowed) {
     if (s->get() == a) {
       x = s->get();
@@ -131,7 +140,9 @@ void TomlReader::bool3(const char* key, std::array<bool, 3>& x, const char* doc)
   if (!a || a->size() != 3) fail(key, fmt::format("expected an array of 3 booleans ({})", doc));
   for (int k = 0; k < 3; ++k) {
     auto b = a->get(k)->as_boolean();
-    if (!b) fail(key, fmt::format("element {} is {}, expected true or false", k, toml_type_name(*a->get(k))));
+    if (!b)
+      fail(key,
+           fmt::format("element {} is {}, expected true or false", k, toml_type_name(*a->get(k))));
     x[k] = b->get();
   }
 }

@@ -2,9 +2,9 @@
 // Every key must be known; values must have the right type and lie in the allowed range. Errors
 // name the file, the full key and what is allowed.
 #pragma once
+#include <toml++/toml.h>
 #include <set>
 #include <string>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 #include "core/params.hpp"

@@ -25,17 +25,17 @@ double wall_shear_stress(const Geometry& geo, const ForceComponent& c);
 double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin);
 
 struct GapSample {
-  double s;        // surface gap (a)
-  double v_n;      // |n . v_ij| (a F0/(eta0 a^2))
-  double gdot_loc; // local gap shear rate (F0/(eta0 a^2))
+  double s;         // surface gap (a)
+  double v_n;       // |n . v_ij| (a F0/(eta0 a^2))
+  double gdot_loc;  // local gap shear rate (F0/(eta0 a^2))
 };
 
 // Appends samples of every pair within the lubrication cut-off, up to `max_total` in `out`.
 void collect_gap_samples(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
-                         const Lubrication& lub, std::size_t max_total, std::vector<GapSample>& out);
+                         const Lubrication& lub, std::size_t max_total,
+                         std::vector<GapSample>& out);
 
 // Smallest surface gap over the given pairs (and the walls, if any).
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs);
-
 
 }  // namespace sphlub

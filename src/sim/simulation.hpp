@@ -47,8 +47,8 @@ struct RunResult {
   double eta_r = 0.0, eta_r_err = 0.0;
   double sigma_particles = 0.0, sigma_particles_err = 0.0;
   double gdot_eff = 0.0, gdot_eff_err = 0.0;
-  std::vector<double> sigma_component;          // mean wall stress per component
-  std::vector<Mat3> stress_component;           // mean virial stress tensor per component
+  std::vector<double> sigma_component;  // mean wall stress per component
+  std::vector<Mat3> stress_component;   // mean virial stress tensor per component
   double min_gap = 0.0;
   long steps = 0;
   long samples_averaged = 0;
