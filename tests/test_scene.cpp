@@ -111,6 +111,13 @@ TEST(Scene, InconsistentValues) {
   expect_error(kBase, {"box.length=[4.0, 4.0, 10.0]"}, "spheres.phi", "periodic length");
 }
 
+TEST(Scene, PhiAtTheLimitRoundsToAPackableCount) {
+  // 0.55 * 729 / (4 pi / 3) = 95.7 rounds to 96 spheres (phi 0.5516): one fewer is packed
+  Simulation sim(parse_scene(kBase, "scene.toml", "", {"box.length=[9.0, 9.0, 9.0]", "spheres.phi=0.55"}));
+  EXPECT_LE(sim.derived().phi, 0.55);
+  EXPECT_GT(sim.derived().phi, 0.54);
+}
+
 TEST(Scene, UnpackableVolumeFraction) {
   // phi 0.55 is allowed but with a large minimum gap the effective packing jams
   expect_error(kBase, {"spheres.phi=0.55", "spheres.min_gap=0.3"}, "spheres.phi", "");

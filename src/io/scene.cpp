@@ -290,7 +290,9 @@ Spheres build_spheres(const Scene& sc) {
   const double density =
       sp.stokes > 0.0 && gdot0 > 0.0 ? sp.stokes * sc.solvent.eta0 / gdot0 : sp.density;
   if (sp.source == "packing") {
-    const long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
+    long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
+    // rounding to a whole sphere must not carry phi past what the packing allows
+    if (sp.n == 0 && n > 1 && volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) > 0.55) --n;
     if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
     PackingResult pk;
     try {
