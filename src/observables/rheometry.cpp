@@ -26,21 +26,24 @@ double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin
   return fit_line(z, vx).slope;
 }
 
-void collect_gap_samples(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
-                         const Lubrication& lub, std::size_t max_total,
-                         std::vector<GapSample>& out) {
+std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,
+                                const std::vector<IndexPair>& pairs, const Lubrication& lub,
+                                std::size_t stride, std::size_t offset, std::size_t max_total,
+                                std::vector<GapSample>& out) {
   const double h_cut = lub.params().h_cut;
+  std::size_t in_range = 0;
   for (const IndexPair& p : pairs) {
-    if (out.size() >= max_total) return;
     const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
     const double r = d.norm();
     const double ai = s.radius[p.i], aj = s.radius[p.j];
     const double h = r - ai - aj;
     if (!(h < h_cut)) continue;
+    if ((in_range++ + offset) % stride != 0 || out.size() >= max_total) continue;
     const Vec3 n = d / r;
     const Vec3 v = s.v[p.i] - s.v[p.j];
     out.push_back({h, std::abs(n.dot(v)), lub.gap_shear_rate(h, ai * aj / (ai + aj), n, v)});
   }
+  return in_range;
 }
 
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) {

@@ -30,10 +30,12 @@ struct GapSample {
   double gdot_loc;  // local gap shear rate (F0/(eta0 a^2))
 };
 
-// Appends samples of every pair within the lubrication cut-off, up to `max_total` in `out`.
-void collect_gap_samples(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
-                         const Lubrication& lub, std::size_t max_total,
-                         std::vector<GapSample>& out);
+// Appends a sample of every `stride`-th pair within the lubrication cut-off (counting from
+// `offset`), up to `max_total` in `out`; returns the number of pairs within the cut-off.
+std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,
+                                const std::vector<IndexPair>& pairs, const Lubrication& lub,
+                                std::size_t stride, std::size_t offset, std::size_t max_total,
+                                std::vector<GapSample>& out);
 
 // Smallest surface gap over the given pairs (and the walls, if any).
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs);

@@ -102,6 +102,7 @@ RunResult Simulation::run(std::ostream* progress) {
   double sweeps_acc = 0.0, subs_acc = 0.0;
   long acc_n = 0, stress_n = 0;
   auto last_print = t0;
+  std::size_t gap_pairs_seen = 0;  // lubricated pairs at the previous sample
   res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
   for (long k = 1; k <= derived_.steps; ++k) {
     const StepStats st = step();
@@ -144,8 +145,16 @@ RunResult Simulation::run(std::ostream* progress) {
       acc_n = 0;
       res.series.push_back(s);
       if (lub && k > derived_.transient_steps) {
-        collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub,
-                            static_cast<std::size_t>(scene_.output.gap_samples), res.gap_samples);
+        // spread the sample budget over the whole averaging window: the stride is set from the
+        // pair count of the previous sample and the samples still to come
+        const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
+        const long samples_left = std::max(1L, (derived_.steps - k) / every + 1);
+        const std::size_t want = std::max<std::size_t>(
+            1, (budget - std::min(budget, res.gap_samples.size())) / static_cast<std::size_t>(samples_left));
+        const std::size_t stride = std::max<std::size_t>(1, gap_pairs_seen / want);
+        gap_pairs_seen = collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub, stride,
+                                             static_cast<std::size_t>(k / every), budget,
+                                             res.gap_samples);
       }
     }
     const auto now = clock::now();
