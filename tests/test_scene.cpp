@@ -113,7 +113,8 @@ TEST(Scene, InconsistentValues) {
 
 TEST(Scene, PhiAtTheLimitRoundsToAPackableCount) {
   // 0.55 * 729 / (4 pi / 3) = 95.7 rounds to 96 spheres (phi 0.5516): one fewer is packed
-  Simulation sim(parse_scene(kBase, "scene.toml", "", {"box.length=[9.0, 9.0, 9.0]", "spheres.phi=0.55"}));
+  Simulation sim(
+      parse_scene(kBase, "scene.toml", "", {"box.length=[9.0, 9.0, 9.0]", "spheres.phi=0.55"}));
   EXPECT_LE(sim.derived().phi, 0.55);
   EXPECT_GT(sim.derived().phi, 0.54);
 }

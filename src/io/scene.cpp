@@ -292,7 +292,9 @@ Spheres build_spheres(const Scene& sc) {
   if (sp.source == "packing") {
     long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
     // rounding to a whole sphere must not carry phi past what the packing allows
-    if (sp.n == 0 && n > 1 && volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) > 0.55) --n;
+    if (sp.n == 0 && n > 1 &&
+        volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) > 0.55)
+      --n;
     if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
     PackingResult pk;
     try {

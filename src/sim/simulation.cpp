@@ -149,12 +149,13 @@ RunResult Simulation::run(std::ostream* progress) {
         // pair count of the previous sample and the samples still to come
         const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
         const long samples_left = std::max(1L, (derived_.steps - k) / every + 1);
-        const std::size_t want = std::max<std::size_t>(
-            1, (budget - std::min(budget, res.gap_samples.size())) / static_cast<std::size_t>(samples_left));
+        const std::size_t want =
+            std::max<std::size_t>(1, (budget - std::min(budget, res.gap_samples.size())) /
+                                         static_cast<std::size_t>(samples_left));
         const std::size_t stride = std::max<std::size_t>(1, gap_pairs_seen / want);
-        gap_pairs_seen = collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub, stride,
-                                             static_cast<std::size_t>(k / every), budget,
-                                             res.gap_samples);
+        gap_pairs_seen =
+            collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub, stride,
+                                static_cast<std::size_t>(k / every), budget, res.gap_samples);
       }
     }
     const auto now = clock::now();
