@@ -17,9 +17,22 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(HDF5 COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP)
-message(STATUS "sphlub: HDF5 ${HDF5_FOUND}, OpenMP ${OpenMP_CXX_FOUND}")
+# Reference codes for the cross-checks (optional; scripts/setup_deps.sh installs them). LAMMPS
+# exits the process on any error, so it is only linked into its own executables.
+find_package(LAMMPS CONFIG QUIET)
+find_path(OPENMM_INCLUDE_DIR OpenMM.h)
+find_library(OPENMM_LIBRARY OpenMM)
+if(OPENMM_INCLUDE_DIR AND OPENMM_LIBRARY)
+  add_library(OpenMM::OpenMM UNKNOWN IMPORTED)
+  set_target_properties(OpenMM::OpenMM PROPERTIES IMPORTED_LOCATION ${OPENMM_LIBRARY}
+    INTERFACE_INCLUDE_DIRECTORIES ${OPENMM_INCLUDE_DIR})
+  set(SPHLUB_HAVE_OPENMM ON)
+else()
+  set(SPHLUB_HAVE_OPENMM OFF)
+endif()
+message(STATUS "sphlub: OpenMP ${OpenMP_CXX_FOUND}, LAMMPS ${LAMMPS_FOUND}, OpenMM ${SPHLUB_HAVE_OPENMM}")
 
 # Warnings and sanitizers as INTERFACE targets, linked PRIVATE.
 add_library(sphlub_warnings INTERFACE)
@@ -46,7 +59,7 @@ add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED})
 add_library(sphlub::core ALIAS sphlub_core)
 target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
-  PRIVATE sphlub_warnings sphlub_sanitizers)
+  PRIVATE HDF5::HDF5 sphlub_warnings sphlub_sanitizers)
 target_compile_definitions(sphlub_core PUBLIC SPHLUB_VERSION="${PROJECT_VERSION}")
 
 # Slow, obviously-correct oracles.
@@ -54,6 +67,16 @@ file(GLOB SPHLUB_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
 add_library(sphlub_reference STATIC ${SPHLUB_REFERENCE_SOURCES})
 target_include_directories(sphlub_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sphlub_reference PUBLIC sphlub::core PRIVATE sphlub_warnings sphlub_sanitizers)
+
+# Drivers that make the cross-check reference data with LAMMPS and OpenMM (data/reference/).
+if(LAMMPS_FOUND)
+  add_executable(sphlub_ref_lammps reference/drivers/lammps_lubricate.cpp)
+  target_link_libraries(sphlub_ref_lammps PRIVATE sphlub_reference LAMMPS::lammps sphlub_warnings)
+endif()
+if(SPHLUB_HAVE_OPENMM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference/drivers/openmm_repulsion.cpp)
+  add_executable(sphlub_ref_openmm reference/drivers/openmm_repulsion.cpp)
+  target_link_libraries(sphlub_ref_openmm PRIVATE sphlub_reference OpenMM::OpenMM sphlub_warnings)
+endif()
 
 # Validation cases (used by `sphlub validate` and the tests).
 file(GLOB SPHLUB_VALIDATION_SOURCES CONFIGURE_DEPENDS validation/*.cpp)

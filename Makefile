@@ -4,7 +4,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build demo test validate bench clean
+.PHONY: setup build demo test validate bench reference-data clean
 
 setup:
 	@bash scripts/setup_deps.sh
@@ -24,6 +24,9 @@ validate: build
 
 bench: build
 	for b in $(BUILD)/bin/bench_*; do $$b --benchmark_min_time=0.2; done
+
+reference-data: build
+	bash scripts/make_reference_data.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

@@ -3,7 +3,9 @@
 # As root it runs apt-get; otherwise it prints the exact command and stops.
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev
-      googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev)
+      googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
+      # reference codes for the cross-checks (tests/test_crosscheck*.cpp, reference/drivers/)
+      lammps liblammps-dev libopenmm-dev libopenmm-plugins)
 missing=()
 for p in "${PKGS[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

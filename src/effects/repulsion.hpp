@@ -16,7 +16,7 @@ namespace sphlub {
 
 struct RepulsionParams {
   double tau_inv = 1e-3;
-  double s_min = 1e-6;
+  double s_min = 1e-7;
   double cutoff_tau = 20.0;
   bool walls = true;
 

@@ -1,0 +1,217 @@
+#include "io/hdf5_file.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace sphlub::h5 {
+namespace {
+
+// HDF5 prints its own error stack by default; the errors are reported as InputError instead.
+void silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+struct Handle {  // closes any HDF5 object id on scope exit
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+std::size_t product(const std::vector<std::size_t>& dims) {
+  std::size_t n = 1;
+  for (std::size_t d : dims) n *= d;
+  return n;
+}
+
+}  // namespace
+
+File::File(const std::string& path, Mode mode) : path_(path) {
+  silence();
+  hid_t id = mode == Mode::kRead ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
+                                 : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0)
+    throw InputError(path, "", mode == Mode::kRead ? "cannot open as an HDF5 file for reading"
+                                                   : "cannot create the HDF5 file");
+  id_ = id;
+}
+
+File::~File() {
+  if (id_ >= 0) H5Fclose(static_cast<hid_t>(id_));
+}
+
+void File::fail(const std::string& object, const std::string& what) const {
+  throw InputError(path_, object, what);
+}
+
+bool File::exists(const std::string& object) const {
+  if (object == "/" || object.empty()) return true;
+  // Check each prefix so that a missing intermediate group is not an error.
+  std::size_t pos = 0;
+  while (true) {
+    pos = object.find('/', pos + 1);
+    const std::string prefix = object.substr(0, pos);
+    if (!prefix.empty() && H5Lexists(static_cast<hid_t>(id_), prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+std::vector<std::string> File::members(const std::string& group) const {
+  Handle g{H5Gopen2(static_cast<hid_t>(id_), group.c_str(), H5P_DEFAULT), H5Gclose};
+  if (g.id < 0) fail(group, "no such group");
+  H5G_info_t info;
+  H5Gget_info(g.id, &info);
+  std::vector<std::string> names;
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len = H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0,
+                                           H5P_DEFAULT);
+    std::string name(static_cast<std::size_t>(len), '\0');
+    H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
+                       H5P_DEFAULT);
+    names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void File::make_group(const std::string& group) {
+  if (exists(group)) return;
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle g{H5Gcreate2(static_cast<hid_t>(id_), group.c_str(), lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+           H5Gclose};
+  if (g.id < 0) fail(group, "cannot create the group");
+}
+
+namespace {
+
+template <class T>
+void write_array(hid_t file, const std::string& path, const std::string& name, hid_t type,
+                 const std::vector<T>& data, const std::vector<std::size_t>& dims) {
+  if (product(dims) != data.size())
+    throw InputError(path, name, "dataset shape does not match its data size");
+  std::vector<hsize_t> hd(dims.begin(), dims.end());
+  Handle space{H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr), H5Sclose};
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle ds{H5Dcreate2(file, name.c_str(), type, space.id, lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+            H5Dclose};
+  if (ds.id < 0) throw InputError(path, name, "cannot create the dataset (does it exist?)");
+  if (!data.empty() && H5Dwrite(ds.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    throw InputError(path, name, "cannot write the dataset");
+}
+
+template <class T>
+std::vector<T> read_array(hid_t file, const std::string& path, const std::string& name,
+                          hid_t type, std::vector<std::size_t>* dims) {
+  Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) throw InputError(path, name, "no such dataset");
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space.id, hd.data(), nullptr);
+  std::vector<std::size_t> d(hd.begin(), hd.end());
+  std::vector<T> data(product(d));
+  if (!data.empty() && H5Dread(ds.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    throw InputError(path, name, "cannot read the dataset as this type");
+  if (dims) *dims = d;
+  return data;
+}
+
+}  // namespace
+
+void File::write(const std::string& dataset, const std::vector<double>& data,
+                 const std::vector<std::size_t>& dims) {
+  write_array(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_DOUBLE, data, dims);
+}
+void File::write(const std::string& dataset, const std::vector<std::int64_t>& data,
+                 const std::vector<std::size_t>& dims) {
+  write_array(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64, data, dims);
+}
+void File::write(const std::string& dataset, const std::vector<Vec3>& data) {
+  std::vector<double> flat;
+  flat.reserve(3 * data.size());
+  for (const Vec3& v : data) flat.insert(flat.end(), {v.x(), v.y(), v.z()});
+  write(dataset, flat, {data.size(), 3});
+}
+
+std::vector<double> File::read_double(const std::string& dataset,
+                                      std::vector<std::size_t>* dims) const {
+  return read_array<double>(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_DOUBLE, dims);
+}
+std::vector<std::int64_t> File::read_int(const std::string& dataset,
+                                         std::vector<std::size_t>* dims) const {
+  return read_array<std::int64_t>(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64,
+                                  dims);
+}
+std::vector<Vec3> File::read_vec3(const std::string& dataset) const {
+  std::vector<std::size_t> dims;
+  const std::vector<double> flat = read_double(dataset, &dims);
+  if (dims.size() != 2 || dims[1] != 3) fail(dataset, "expected an n x 3 dataset");
+  std::vector<Vec3> out(dims[0]);
+  for (std::size_t i = 0; i < dims[0]; ++i)
+    out[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return out;
+}
+
+void File::write_attr(const std::string& object, const std::string& name,
+                      const std::string& value) {
+  if (!exists(object)) make_group(object);
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, std::max<std::size_t>(value.size(), 1));
+  H5Tset_strpad(type.id, H5T_STR_NULLPAD);
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), type.id,
+                             space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  const std::string buf = value.empty() ? std::string(1, '\0') : value;
+  H5Awrite(a.id, type.id, buf.data());
+}
+
+void File::write_attr(const std::string& object, const std::string& name, double value) {
+  if (!exists(object)) make_group(object);
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
+                             H5T_NATIVE_DOUBLE, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  H5Awrite(a.id, H5T_NATIVE_DOUBLE, &value);
+}
+
+bool File::has_attr(const std::string& object, const std::string& name) const {
+  return exists(object) &&
+         H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) >
+             0;
+}
+
+std::string File::read_attr_string(const std::string& object, const std::string& name) const {
+  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  Handle type{H5Aget_type(a.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + name + "' is not a string");
+  if (H5Tis_variable_str(type.id) > 0) fail(object, "variable-length string attributes unsupported");
+  std::string s(H5Tget_size(type.id), '\0');
+  H5Aread(a.id, type.id, s.data());
+  s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+  return s;
+}
+
+double File::read_attr_double(const std::string& object, const std::string& name) const {
+  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  double v = 0.0;
+  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0) fail(object, "attribute '" + name + "' not numeric");
+  return v;
+}
+
+}  // namespace sphlub::h5

@@ -1,0 +1,52 @@
+// A small RAII wrapper over the HDF5 C API for the files sphlub writes and reads: reference data
+// (data/reference/*.h5) now, trajectories later. Datasets are row-major arrays of double or int64
+// with any rank; attributes are strings or doubles on groups or datasets. Intermediate groups are
+// created on write. Every failure throws InputError naming the file and the object path.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+
+namespace sphlub::h5 {
+
+class File {
+ public:
+  enum class Mode { kRead, kTruncate };
+  File(const std::string& path, Mode mode);
+  ~File();
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+
+  const std::string& path() const { return path_; }
+  bool exists(const std::string& object) const;
+  // Names of the members of a group, sorted.
+  std::vector<std::string> members(const std::string& group) const;
+
+  void write(const std::string& dataset, const std::vector<double>& data,
+             const std::vector<std::size_t>& dims);
+  void write(const std::string& dataset, const std::vector<std::int64_t>& data,
+             const std::vector<std::size_t>& dims);
+  void write(const std::string& dataset, const std::vector<Vec3>& data);  // n x 3
+  void write_attr(const std::string& object, const std::string& name, const std::string& value);
+  void write_attr(const std::string& object, const std::string& name, double value);
+  void make_group(const std::string& group);
+
+  // Reads a whole dataset; `dims` (if given) receives its shape.
+  std::vector<double> read_double(const std::string& dataset,
+                                  std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<std::int64_t> read_int(const std::string& dataset,
+                                     std::vector<std::size_t>* dims = nullptr) const;
+  std::vector<Vec3> read_vec3(const std::string& dataset) const;
+  std::string read_attr_string(const std::string& object, const std::string& name) const;
+  double read_attr_double(const std::string& object, const std::string& name) const;
+  bool has_attr(const std::string& object, const std::string& name) const;
+
+ private:
+  [[noreturn]] void fail(const std::string& object, const std::string& what) const;
+  std::string path_;
+  std::int64_t id_ = -1;
+};
+
+}  // namespace sphlub::h5
