@@ -1,9 +1,17 @@
 file(GLOB SPHLUB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 foreach(src ${SPHLUB_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
+  # The side-by-side comparison links LAMMPS; without it that program is skipped.
+  if(name STREQUAL "bench_vs_lammps" AND NOT LAMMPS_FOUND)
+    message(STATUS "sphlub: LAMMPS not found, ${name} skipped")
+    continue()
+  endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sphlub::core sphlub_reference benchmark::benchmark
     sphlub_warnings)
+  if(name STREQUAL "bench_vs_lammps")
+    target_link_libraries(${name} PRIVATE LAMMPS::lammps)
+  endif()
   # Smoke run so the benchmarks keep working (speed is never asserted).
   add_test(NAME smoke_${name} COMMAND ${name} --benchmark_min_time=0.01 --benchmark_filter=/1000/)
   set_tests_properties(smoke_${name} PROPERTIES LABELS bench_smoke)

@@ -15,9 +15,12 @@ struct Box {
   double volume() const { return length.prod(); }
 
   // Minimum-image separation vector in the periodic directions.
+  // Identical to d - L nearbyint(d / L) component-wise; the rounding (a library call without
+  // SSE4.1) is skipped where |d| <= L/2, where it is zero (hot path of every pair loop).
   Vec3 min_image(Vec3 d) const {
     for (int k = 0; k < 3; ++k) {
-      if (periodic[k]) d[k] -= length[k] * std::nearbyint(d[k] / length[k]);
+      if (periodic[k] && std::abs(d[k]) > 0.5 * length[k])
+        d[k] -= length[k] * std::nearbyint(d[k] / length[k]);
     }
     return d;
   }

@@ -80,9 +80,11 @@ class ImplicitPairEffect : public Effect {
   // accumulated in `out` (forces, torques, wall forces, virial) so that a complete set of sweeps
   // yields the mean force over the step.
   // Normal resistance (force per relative normal velocity, eta0 a) of pair p at the current
-  // state, or of sphere i against wall `side` if wall = true; used to size the time step.
-  virtual double normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
-                                   bool wall) const = 0;
+  // velocities, or of sphere i against wall `side` (p = (i, side)) if wall = true, given the
+  // surface gap and the unit normal n (from j to i, from the wall into the sphere) that the
+  // caller has computed; used to size the time step.
+  virtual double normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p, bool wall,
+                                   double gap, const Vec3& n) const = 0;
   virtual void sweep(const Geometry& geo, Spheres& s, double dt_sub, double dt_total,
                      ForceComponent& out) const = 0;
 };

@@ -42,6 +42,20 @@ Lubrication::Lubrication(const LubricationParams& p, const SolventRheology& rheo
 }
 
 PairCoefficients Lubrication::raw_pair(double h, double ai, double aj) const {
+  if (ai == aj) {
+    // equal spheres (l = 1, xi = h/a): 6 pi a [a/(4h) + (9/40) L], 6 pi a (1/6) L,
+    // 8 pi a^3 (3/160) L; the same values as below with fewer divisions
+    PairCoefficients c;
+    c.sq = 1.5 * kPi * ai * ai / h;
+    if (model_ == Model::kSqueeze) return c;
+    const double L = log_inv(h / ai);
+    c.sq += 6.0 * kPi * ai * (9.0 / 40.0) * L;
+    if (model_ == Model::kBallMelrose) {
+      c.sh = kPi * ai * L;
+      c.pu = 8.0 * kPi * ai * ai * ai * (3.0 / 160.0) * L;
+    }
+    return c;
+  }
   const double l = aj / ai;
   const double xi = 2.0 * h / (ai + aj);
   const double lp = 1.0 + l;
@@ -115,10 +129,12 @@ double Lubrication::explicit_limit(double a, double m) const {
 bool Lubrication::contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p,
                                    Contact& out) const {
   const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
-  const double r = d.norm();
   const double ai = s.radius[p.i], aj = s.radius[p.j];
+  const double r2 = d.squaredNorm(), reach = ai + aj + p_.h_cut;
+  if (!(r2 < reach * reach) || r2 == 0.0) return false;  // most list pairs end here, no sqrt
+  const double r = std::sqrt(r2);
   const double h = r - ai - aj;
-  if (!(h < p_.h_cut) || r == 0.0) return false;
+  if (!(h < p_.h_cut)) return false;
   out.i = p.i;
   out.j = p.j;
   out.d = d;
@@ -149,13 +165,19 @@ double Lubrication::eta_factor(const Contact& k, const Vec3& v_rel) const {
 }
 
 double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
-                                      bool wall) const {
+                                      bool wall, double gap, const Vec3& n) const {
+  if (!(gap < p_.h_cut)) return 0.0;
   Contact k;
+  k.h = gap;
+  k.n = n;
   if (wall) {
-    if (!wall_contact(geo, s, static_cast<std::size_t>(p.i), p.j, k)) return 0.0;
+    k.a_red = s.radius[p.i];
+    k.c = wall_coefficients(gap, s.radius[p.i]);
     return eta_factor(k, s.v[p.i] - geo.walls.velocity(p.j)) * k.c.sq;
   }
-  if (!contact_geometry(geo, s, p, k)) return 0.0;
+  const double ai = s.radius[p.i], aj = s.radius[p.j];
+  k.a_red = ai * aj / (ai + aj);
+  k.c = pair_coefficients(gap, ai, aj);
   return eta_factor(k, s.v[p.i] - s.v[p.j]) * k.c.sq;
 }
 
@@ -165,12 +187,20 @@ void Lubrication::prepare(const Geometry& geo, const Spheres& s,
   wall_cache_.clear();
   Contact k;
   for (const IndexPair& p : pairs) {
-    if (contact_geometry(geo, s, p, k)) cache_.push_back(k);
+    if (!contact_geometry(geo, s, p, k)) continue;
+    k.inv_mi = 1.0 / s.mass[p.i];
+    k.inv_mj = 1.0 / s.mass[p.j];
+    k.m_red = s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]);
+    cache_.push_back(k);
   }
   if (!(geo.walls.enabled && p_.walls)) return;
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
-      if (wall_contact(geo, s, i, side, k)) wall_cache_.push_back(k);
+      if (!wall_contact(geo, s, i, side, k)) continue;
+      k.inv_mi = 1.0 / s.mass[i];
+      k.inv_mj = 0.0;
+      k.m_red = s.mass[i];
+      wall_cache_.push_back(k);
     }
   }
 }
@@ -224,26 +254,28 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
   const double inv_total = 1.0 / dt_total;
   for (const Contact& k : cache_) {
     const int i = k.i, j = k.j;
-    const double mi = s.mass[i], mj = s.mass[j];
     const Vec3 v_ij = s.v[i] - s.v[j];
     const double eta = eta_factor(k, v_ij);  // pre-update velocity (Decision 5)
     if (!rot) {
       // closed-form backward Euler of the pair's relative velocity (Bian & Ellero 2014;
       // JNNFM 233, 37 (2016) Eq. 14): normal component divided by 1 + dt a_sq / m_r
-      const double m_red = mi * mj / (mi + mj);
       const double vn = k.n.dot(v_ij);
-      const double A = dt_sub * eta * k.c.sq / m_red;
-      const double B = dt_sub * eta * k.c.sh / m_red;
-      const Vec3 vt = v_ij - vn * k.n;
-      const Vec3 dv = (vn / (1.0 + A) - vn) * k.n + (1.0 / (1.0 + B) - 1.0) * vt;
-      const Vec3 J = m_red * dv;  // impulse on i; -J on j: pair momentum conserved
-      s.v[i] += J / mi;
-      s.v[j] -= J / mj;
-      out.force[i] += J * inv_total;
-      out.force[j] -= J * inv_total;
-      out.virial += k.d * (J * inv_total).transpose();
+      const double he = dt_sub * eta / k.m_red;
+      // impulse on i (-J on j: pair momentum conserved); the normal part is m_r (vn/(1+A) - vn)
+      Vec3 J = (-k.m_red * vn * (he * k.c.sq) / (1.0 + he * k.c.sq)) * k.n;
+      if (k.c.sh > 0.0) {
+        const double B = he * k.c.sh;
+        J -= (k.m_red * B / (1.0 + B)) * (v_ij - vn * k.n);
+      }
+      s.v[i] += k.inv_mi * J;
+      s.v[j] -= k.inv_mj * J;
+      const Vec3 F = J * inv_total;
+      out.force[i] += F;
+      out.force[j] -= F;
+      out.virial += k.d * F.transpose();
       continue;
     }
+    const double mi = s.mass[i], mj = s.mass[j];
     // Ball-Melrose with spin: the pair's generalised force is -R U, U = (v_i, w_i, v_j, w_j),
     // R = eta C^T D C with C (6 x 12) mapping U to the relative surface velocity u and the
     // tangential relative spin, D = diag(a_sq nn + a_sh (1 - nn), a_pu (1 - nn)) >= 0. Backward
@@ -300,7 +332,7 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
     const double B = dt_sub * eta * k.c.sh / mi;
     const Vec3 ut = u - un * k.n;
     const Vec3 J = mi * ((un / (1.0 + A) - un) * k.n + (1.0 / (1.0 + B) - 1.0) * ut);
-    s.v[i] += J / mi;
+    s.v[i] += k.inv_mi * J;
     out.force[i] += J * inv_total;
     out.wall_force[k.j] -= J * inv_total;
     out.virial += k.d * (J * inv_total).transpose();

@@ -79,8 +79,8 @@ class Lubrication final : public ImplicitPairEffect {
   void prepare(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) override;
   void sweep(const Geometry& geo, Spheres& s, double dt_sub, double dt_total,
              ForceComponent& out) const override;
-  double normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
-                           bool wall) const override;
+  double normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p, bool wall,
+                           double gap, const Vec3& n) const override;
   std::size_t prepared_pairs() const { return cache_.size(); }
   std::size_t prepared_walls() const { return wall_cache_.size(); }
 
@@ -106,6 +106,8 @@ class Lubrication final : public ImplicitPairEffect {
     double h;      // surface gap, un-floored
     double a_red;  // a' = a_i a_j / (a_i + a_j), or a_i for a wall
     PairCoefficients c;
+    // filled by prepare() (the sweeps' constants): 1/m_i, 1/m_j (0 for a wall), m_r
+    double inv_mi = 0.0, inv_mj = 0.0, m_red = 0.0;
   };
   bool contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p, Contact& out) const;
   bool wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side,

@@ -98,36 +98,42 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
   return n;
 }
 
-// Calls f(gap, m_r, v_close, pair, wall) for every sphere pair and sphere-wall contact with
-// surface gap below `cut`; v_close > 0 when the gap is closing.
-template <class F>
-void for_each_contact(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
-                      double cut, F&& f) {
+void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
+                                const std::vector<IndexPair>& pairs, double cut) {
+  contacts_.clear();
   for (const IndexPair& p : pairs) {
     const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
-    const double r = d.norm();
+    const double reach = s.radius[p.i] + s.radius[p.j] + cut, r2 = d.squaredNorm();
+    if (!(r2 < reach * reach) || r2 == 0.0) continue;
+    const double r = std::sqrt(r2);
     const double gap = r - s.radius[p.i] - s.radius[p.j];
-    if (!(gap < cut) || r == 0.0) continue;
-    f(gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]),
-      -(s.v[p.i] - s.v[p.j]).dot(d) / r, p, false);
+    if (!(gap < cut)) continue;
+    contacts_.push_back(
+        {p, false, gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), d / r});
   }
   if (!geo.walls.enabled) return;
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
       const double gap = geo.wall_gap(s.x[i], s.radius[i], side);
       if (!(gap < cut)) continue;
-      f(gap, s.mass[i], side == 0 ? -s.v[i].z() : s.v[i].z(),
-        IndexPair{static_cast<std::int32_t>(i), side}, true);
+      contacts_.push_back({IndexPair{static_cast<std::int32_t>(i), side}, true, gap, s.mass[i],
+                           Vec3(0.0, 0.0, side == 0 ? 1.0 : -1.0)});
     }
   }
+}
+
+// Normal relative velocity (v_i - v_j).n of a contact; for a wall v_i.n (the walls move along x
+// only). Negative when the gap closes.
+inline double normal_velocity(const Integrator::ContactGeom& c, const std::vector<Vec3>& v) {
+  return c.wall ? v[c.p.i].dot(c.n) : (v[c.p.i] - v[c.p.j]).dot(c.n);
 }
 
 double Integrator::gap_fraction() const {
   return 0.25 * p_.substep_safety;
 }
 
-double Integrator::substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
-                                 const std::vector<IndexPair>& pairs) const {
+double Integrator::substep_limit(const Geometry& geo, const Spheres& s,
+                                 const ForceField& ff) const {
   // Stiffness: with stiffness k, normal resistance zeta and reduced mass m_r, the
   // kick-implicit-drift update of a gap is stable for h^2 k / (m_r + h zeta) < 4; we keep it
   // below c^2 (c = substep_safety): h = [c^2 zeta + sqrt(c^4 zeta^2 + 4 c^2 k m_r)] / (2k), i.e.
@@ -138,37 +144,35 @@ double Integrator::substep_limit(const Geometry& geo, const Spheres& s, const Fo
   const double c2 = p_.substep_safety * p_.substep_safety;
   const double cgap = gap_fraction();
   double h_min = std::numeric_limits<double>::infinity();
-  for_each_contact(
-      geo, s, pairs, ff.max_gap_cutoff(),
-      [&](double gap, double m_r, double v_close, IndexPair p, bool wall) {
-        double k = 0.0, zeta = 0.0;
-        for (const auto& e : ff.effects) {
-          if (e->implicit()) {
-            zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, p, wall);
-          } else if (gap < e->gap_cutoff()) {
-            k += e->pair_stiffness(gap);
-          }
-        }
-        if (k > 0.0) {
-          h_min =
-              std::min(h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * m_r)) /
-                                  (2.0 * k));
-        }
-        const double g = std::max(gap, 1e-8);
-        const double excess = v_close - cgap * g * zeta / m_r;
-        if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
-      });
+  for (const ContactGeom& c : contacts_) {
+    double k = 0.0, zeta = 0.0;
+    for (const auto& e : ff.effects) {
+      if (e->implicit()) {
+        zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, c.p, c.wall,
+                                                                             c.gap, c.n);
+      } else if (c.gap < e->gap_cutoff()) {
+        k += e->pair_stiffness(c.gap);
+      }
+    }
+    if (k > 0.0) {
+      h_min = std::min(
+          h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * c.m_r)) / (2.0 * k));
+    }
+    const double v_close = -normal_velocity(c, s.v);
+    const double g = std::max(c.gap, 1e-8);
+    const double excess = v_close - cgap * g * zeta / c.m_r;
+    if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
+  }
   return h_min;
 }
 
-double Integrator::drift_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
-                               const std::vector<IndexPair>& pairs) const {
+double Integrator::drift_limit(const Spheres& s) const {
   const double cgap = gap_fraction();
   double h_max = std::numeric_limits<double>::infinity();
-  for_each_contact(geo, s, pairs, ff.max_gap_cutoff(),
-                   [&](double gap, double, double v_close, IndexPair, bool) {
-                     if (gap > 0.0 && v_close > 0.0) h_max = std::min(h_max, cgap * gap / v_close);
-                   });
+  for (const ContactGeom& c : contacts_) {
+    const double v_close = -normal_velocity(c, s.v);
+    if (c.gap > 0.0 && v_close > 0.0) h_max = std::min(h_max, cgap * c.gap / v_close);
+  }
   return h_max;
 }
 
@@ -191,17 +195,9 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   // interacting pairs (and sphere-wall contacts). A global L2 norm of the sphere velocities is
   // dominated by the imposed shear flow and hides errors in the approach velocities that set
   // the gaps.
-  const double cut = ff.max_gap_cutoff();
   auto normal_rates = [&](const std::vector<Vec3>& v, std::vector<double>& out) {
-    out.clear();
-    for_each_contact(geo, s, *pairs_, cut, [&](double, double, double, IndexPair p, bool wall) {
-      if (wall) {
-        out.push_back(v[p.i].z());
-      } else {
-        const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
-        out.push_back((v[p.i] - v[p.j]).dot(d) / d.norm());
-      }
-    });
+    out.resize(contacts_.size());
+    for (std::size_t q = 0; q < contacts_.size(); ++q) out[q] = normal_velocity(contacts_[q], v);
   };
   auto rel = [](double num, double den) {
     if (den == 0.0) return num == 0.0 ? 0.0 : 1.0;
@@ -289,7 +285,8 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       }
       return remaining - h < 1e-9 * dt ? remaining : std::min(h, remaining);
     };
-    double h = clamp(substep_limit(geo, s, ff, nl.pairs()));
+    build_contacts(geo, s, nl.pairs(), ff.max_gap_cutoff());  // positions fixed until the drift
+    double h = clamp(substep_limit(geo, s, ff));
     for (std::size_t i = 0; i < kick_f_.size(); ++i) {
       kick_f_[i].setZero();
       kick_t_[i].setZero();
@@ -304,7 +301,7 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       // each retry shrinks h by at least 10 %, down to h_floor at most: the loop ends
       for (;;) {
         implicit_update(geo, s, ff, h, st);
-        const double h_ok = drift_limit(geo, s, ff, nl.pairs());
+        const double h_ok = drift_limit(s);
         if (h <= h_ok || h <= h_floor) break;
         s.v = v_start_;
         s.omega = w_start_;

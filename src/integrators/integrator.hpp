@@ -66,6 +66,13 @@ struct StepStats {
 
 class Integrator {
  public:
+  struct ContactGeom {
+    IndexPair p;  // spheres (i, j), or (i, side) for a wall
+    bool wall;
+    double gap;
+    double m_r;  // reduced mass (the sphere's mass against a wall)
+    Vec3 n;      // unit normal from j to i (from the wall into the sphere)
+  };
   explicit Integrator(const IntegratorParams& p) : p_(p) {}
   const IntegratorParams& params() const { return p_; }
 
@@ -82,12 +89,15 @@ class Integrator {
                            double dt);
   StepStats step_explicit(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
                           double dt);
-  double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
-                       const std::vector<IndexPair>& pairs) const;
+  // Sphere pairs and sphere-wall contacts with surface gap below the largest effect cut-off,
+  // with their geometry: built once per sub-step (positions do not change until the drift) and
+  // used by the sub-step limits and the sweep convergence test.
+  void build_contacts(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
+                      double cut);
+  double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff) const;
   // Largest sub-step the current (post-sweep) velocities allow without closing any gap by
   // more than gap_fraction() of itself.
-  double drift_limit(const Geometry& geo, const Spheres& s, const ForceField& ff,
-                     const std::vector<IndexPair>& pairs) const;
+  double drift_limit(const Spheres& s) const;
   double gap_fraction() const;
   // Adaptive sweeps over one sub-step h; the components of the accepted run are left in best_.
   void implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h, StepStats& st);
@@ -101,6 +111,7 @@ class Integrator {
   std::vector<double> vn_ref_, vn_new_;  // pair normal relative velocities for the sweep test
   std::vector<ForceComponent> scratch_, best_;
   const std::vector<IndexPair>* pairs_ = nullptr;
+  std::vector<ContactGeom> contacts_;
   double energy_gain_ = -1.0;          // largest relative KE change of one pairwise pass
   std::vector<Vec3> kick_f_, kick_t_;  // conservative force and torque held over a sub-step
 };

@@ -158,6 +158,31 @@ int sphere_count_for_phi(const Box& box, double phi, double radius) {
   return static_cast<int>(n);
 }
 
+namespace {
+
+// The centres sorted by cell (side ~cell, z slowest, x fastest; stable within a cell), so that
+// spheres close in space are close in memory: pair loops then touch few cache lines (LAMMPS
+// sorts its atoms by bin for the same reason, `atom_modify sort`).
+std::vector<Vec3> spatial_order(const Box& box, std::vector<Vec3> x, double cell) {
+  std::array<int, 3> nc{};
+  for (int k = 0; k < 3; ++k) nc[k] = std::max(1, static_cast<int>(box.length[k] / cell));
+  auto key = [&](const Vec3& p) {
+    std::array<int, 3> c{};
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(p[k] / box.length[k] * nc[k]), 0, nc[k] - 1);
+    return (static_cast<long>(c[2]) * nc[1] + c[1]) * nc[0] + c[0];
+  };
+  std::vector<std::pair<long, std::size_t>> order(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) order[i] = {key(x[i]), i};
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Vec3> out(x.size());
+  for (std::size_t k = 0; k < x.size(); ++k) out[k] = x[order[k].second];
+  return out;
+}
+
+}  // namespace
+
 PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double radius,
                                double min_gap, std::uint64_t seed) {
   // ---- input checks: every message says what is allowed -------------------------------------
@@ -307,7 +332,7 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
 
     if (at_target && !violation) {
       PackingResult result;
-      result.x = std::move(x);
+      result.x = spatial_order(box, std::move(x), 2.0 * radius);
       result.phi = phi;
       result.iterations = iter;
       double gap = std::isfinite(min_dist2) ? std::sqrt(min_dist2) - 2.0 * radius

@@ -38,7 +38,8 @@ class PackingError : public std::runtime_error {
 };
 
 struct PackingResult {
-  std::vector<Vec3> x;  // centres, inside the box (periodic directions wrapped into [0, L))
+  std::vector<Vec3> x;  // centres, inside the box (periodic directions wrapped into [0, L)), in
+                        // spatial order (sorted by cells of side 2 radius) for memory locality
   double min_gap;       // smallest surface gap found, over pairs (minimum image) and walls;
                         // pairs farther apart than ~2 (radius + min_gap) are not looked at, so
                         // with none that close and no walls it is +infinity
