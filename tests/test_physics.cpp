@@ -3,6 +3,7 @@
 // never add energy, the implicit impulse tends to the explicit force for small steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/constants.hpp"
@@ -10,6 +11,7 @@
 #include "effects/repulsion.hpp"
 #include "effects/rheology.hpp"
 #include "observables/rheometry.hpp"
+#include "reference/pair_implicit_oracle.hpp"
 
 using namespace sphlub;
 
@@ -135,6 +137,42 @@ TEST(Lubrication, ImplicitSweepConservesMomentumAndNeverAddsEnergy) {
       EXPECT_LT((total_momentum(c.s) - p0).norm(), 1e-13 * (1.0 + p0.norm())) << model << dt;
       EXPECT_LE(kinetic_energy(c.s), e0 * (1.0 + 1e-14)) << model << dt;
       for (const Vec3& v : c.s.v) EXPECT_TRUE(v.allFinite());
+    }
+  }
+}
+
+// The closed-form Ball-Melrose pair update equals the direct 12 x 12 backward-Euler solve of
+// reference/pair_implicit_oracle (the pairs of random_config are disjoint, so one sweep is one
+// exact pair solve each), for unequal radii too and from tiny to huge steps.
+TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
+  for (double dt : {1e-6, 1e-3, 1.0, 1e3}) {
+    Config c = random_config(17, false);
+    const Spheres before = c.s;
+    Lubrication lub = make_lub("ball_melrose");
+    lub.prepare(c.geo, c.s, c.pairs);
+    ForceComponent fc;
+    fc.reset(c.s.size());
+    lub.sweep(c.geo, c.s, dt, dt, fc);
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 d = c.geo.box.min_image(before.x[p.i] - before.x[p.j]);
+      const double ai = before.radius[p.i], aj = before.radius[p.j];
+      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
+      const PairVelocities ref = ball_melrose_backward_euler(
+          before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j], ai, aj,
+          d.normalized(), k.sq, k.sh, k.pu, dt,
+          {before.v[p.i], before.omega[p.i], before.v[p.j], before.omega[p.j]});
+      // The oracle's LU solve of M + dt R loses digits with its condition number, ~ 1 + dt
+      // |R| / min(m, I): the tolerance is a few hundred eps times that.
+      const double r_norm = (k.sq + k.sh + k.pu) * 4.0 * std::max({1.0, ai * ai, aj * aj});
+      const double m_min = std::min({before.mass[p.i], before.mass[p.j], before.inertia[p.i],
+                                     before.inertia[p.j]});
+      const double tol = 300.0 * 2.2e-16 * (1.0 + dt * r_norm / m_min);
+      const double scale = 1.0 + before.v[p.i].norm() + before.omega[p.i].norm() +
+                           before.v[p.j].norm() + before.omega[p.j].norm();
+      EXPECT_LT((c.s.v[p.i] - ref.vi).norm(), tol * scale) << dt;
+      EXPECT_LT((c.s.omega[p.i] - ref.wi).norm(), tol * scale) << dt;
+      EXPECT_LT((c.s.v[p.j] - ref.vj).norm(), tol * scale) << dt;
+      EXPECT_LT((c.s.omega[p.j] - ref.wj).norm(), tol * scale) << dt;
     }
   }
 }

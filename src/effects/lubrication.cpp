@@ -1,6 +1,5 @@
 #include "effects/lubrication.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -18,13 +17,6 @@ double log_inv(double xi) {
 // Jeffrey-Onishi shear (Y^A_11) coefficient of ln(1/xi), l = a_j / a_i.
 double shear_g(double l) {
   return (4.0 / 15.0) * l * (2.0 + l + 2.0 * l * l) / std::pow(1.0 + l, 3);
-}
-
-// Skew matrix S with S x = n x x.
-Mat3 cross_matrix(const Vec3& n) {
-  Mat3 s;
-  s << 0.0, -n.z(), n.y(), n.z(), 0.0, -n.x(), -n.y(), n.x(), 0.0;
-  return s;
 }
 
 }  // namespace
@@ -191,6 +183,8 @@ void Lubrication::prepare(const Geometry& geo, const Spheres& s,
     k.inv_mi = 1.0 / s.mass[p.i];
     k.inv_mj = 1.0 / s.mass[p.j];
     k.m_red = s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]);
+    k.inv_Ii = 1.0 / s.inertia[p.i];
+    k.inv_Ij = 1.0 / s.inertia[p.j];
     cache_.push_back(k);
   }
   if (!(geo.walls.enabled && p_.walls)) return;
@@ -275,52 +269,49 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
       out.virial += k.d * F.transpose();
       continue;
     }
-    const double mi = s.mass[i], mj = s.mass[j];
     // Ball-Melrose with spin: the pair's generalised force is -R U, U = (v_i, w_i, v_j, w_j),
     // R = eta C^T D C with C (6 x 12) mapping U to the relative surface velocity u and the
-    // tangential relative spin, D = diag(a_sq nn + a_sh (1 - nn), a_pu (1 - nn)) >= 0. Backward
-    // Euler (M + h R) U' = M U is solved exactly in the 6-dimensional contact space:
-    // U' = U - M^-1 C^T y, (1 + h eta D G) y = h eta D C U, G = C M^-1 C^T
-    // (push-through identity), so the pair's kinetic energy cannot grow and its linear momentum
-    // is conserved.
-    using Mat6 = Eigen::Matrix<double, 6, 6>;
-    using Vec6 = Eigen::Matrix<double, 6, 1>;
-    const Mat3 S = cross_matrix(k.n);
-    const Mat3 nn = k.n * k.n.transpose();
-    const Mat3 proj = Mat3::Identity() - nn;
+    // tangential relative spin p, D = diag(a_sq nn + a_sh P, a_pu P) >= 0 (P = 1 - nn).
+    // Backward Euler (M + h R) U' = M U is solved exactly in the 6-dimensional contact space,
+    // U' = U - M^-1 C^T y, (1 + h eta D G) y = h eta D C U, G = C M^-1 C^T (push-through
+    // identity), so the pair's kinetic energy cannot grow and its momentum is conserved. With
+    // S x = n x x, G = [[alpha + beta P, gamma S], [-gamma S, delta P]], alpha = 1/m_i + 1/m_j,
+    // beta = a_i^2/I_i + a_j^2/I_j, gamma = a_i/I_i - a_j/I_j, delta = 1/I_i + 1/I_j: the normal
+    // row decouples, and in the tangential plane S acts as a 90-degree rotation (S^2 = -1), so
+    // the 4 x 4 block [[a, b S], [c S, d]] inverts in closed form with determinant ad + bc > 0.
+    // reference/pair_implicit_oracle.cpp solves the 12 x 12 system directly; the tests compare.
     const double ai = s.radius[i], aj = s.radius[j];
-    const double Ii = s.inertia[i], Ij = s.inertia[j];
-    // C = [[1, a_i S, -1, a_j S], [0, P, 0, -P]]; G = C M^-1 C^T in 3x3 blocks (S S^T = P)
-    Mat6 G;
-    G.topLeftCorner<3, 3>() =
-        (1.0 / mi + 1.0 / mj) * Mat3::Identity() + (ai * ai / Ii + aj * aj / Ij) * proj;
-    G.topRightCorner<3, 3>() = (ai / Ii - aj / Ij) * S * proj;
-    G.bottomLeftCorner<3, 3>() = G.topRightCorner<3, 3>().transpose();
-    G.bottomRightCorner<3, 3>() = (1.0 / Ii + 1.0 / Ij) * proj;
-    Mat6 D = Mat6::Zero();
-    D.topLeftCorner<3, 3>() = k.c.sq * nn + k.c.sh * proj;
-    D.bottomRightCorner<3, 3>() = k.c.pu * proj;
-    const Vec3 w_ij = s.omega[i] - s.omega[j];
-    Vec6 CU;
-    CU << v_ij + ai * (S * s.omega[i]) + aj * (S * s.omega[j]), proj * w_ij;
+    const double alpha = k.inv_mi + k.inv_mj;
+    const double beta = ai * ai * k.inv_Ii + aj * aj * k.inv_Ij;
+    const double gamma = ai * k.inv_Ii - aj * k.inv_Ij;
+    const double delta = k.inv_Ii + k.inv_Ij;
     const double he = dt_sub * eta;
-    Mat6 K = he * D * G;
-    K.diagonal().array() += 1.0;
-    const Vec6 y = K.partialPivLu().solve(he * (D * CU));
-    // U' - U = -M^-1 C^T y
-    const Vec3 yu = y.head<3>(), yp = y.tail<3>();
-    const Vec3 Ji = -yu;                                       // impulse on i (and +yu on j)
-    const Vec3 Li = -(ai * (S.transpose() * yu) + proj * yp);  // angular impulse on i
-    const Vec3 Lj = -(aj * (S.transpose() * yu) - proj * yp);
-    s.v[i] += Ji / mi;
-    s.v[j] -= Ji / mj;
-    s.omega[i] += Li / Ii;
-    s.omega[j] += Lj / Ij;
-    out.force[i] += Ji * inv_total;
-    out.force[j] -= Ji * inv_total;
+    const Vec3 u = v_ij + ai * k.n.cross(s.omega[i]) + aj * k.n.cross(s.omega[j]);
+    const double un = k.n.dot(u);
+    const Vec3 ut = u - un * k.n;
+    const Vec3 w_ij = s.omega[i] - s.omega[j];
+    const Vec3 p = w_ij - k.n.dot(w_ij) * k.n;
+    const double yn = he * k.c.sq * un / (1.0 + he * k.c.sq * alpha);
+    const double a = 1.0 + he * k.c.sh * (alpha + beta), b = he * k.c.sh * gamma;
+    const double c = -he * k.c.pu * gamma, d = 1.0 + he * k.c.pu * delta;
+    const double inv_det = 1.0 / (a * d + b * c);
+    const Vec3 ru = (he * k.c.sh) * ut, rp = (he * k.c.pu) * p;
+    const Vec3 yu = yn * k.n + inv_det * (d * ru - b * k.n.cross(rp));
+    const Vec3 yp = inv_det * (a * rp - c * k.n.cross(ru));
+    // U' - U = -M^-1 C^T y: impulse -yu on i (+yu on j), angular impulses L_i, L_j
+    const Vec3 nxy = k.n.cross(yu);
+    const Vec3 Li = ai * nxy - yp;
+    const Vec3 Lj = aj * nxy + yp;
+    s.v[i] -= k.inv_mi * yu;
+    s.v[j] += k.inv_mj * yu;
+    s.omega[i] += k.inv_Ii * Li;
+    s.omega[j] += k.inv_Ij * Lj;
+    const Vec3 F = -yu * inv_total;
+    out.force[i] += F;
+    out.force[j] -= F;
     out.torque[i] += Li * inv_total;
     out.torque[j] += Lj * inv_total;
-    out.virial += k.d * (Ji * inv_total).transpose();
+    out.virial += k.d * F.transpose();
   }
   for (const Contact& k : wall_cache_) {
     const int i = k.i;

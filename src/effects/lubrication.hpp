@@ -106,8 +106,8 @@ class Lubrication final : public ImplicitPairEffect {
     double h;      // surface gap, un-floored
     double a_red;  // a' = a_i a_j / (a_i + a_j), or a_i for a wall
     PairCoefficients c;
-    // filled by prepare() (the sweeps' constants): 1/m_i, 1/m_j (0 for a wall), m_r
-    double inv_mi = 0.0, inv_mj = 0.0, m_red = 0.0;
+    // filled by prepare() (the sweeps' constants): 1/m_i, 1/m_j (0 for a wall), m_r, 1/I_i, 1/I_j
+    double inv_mi = 0.0, inv_mj = 0.0, m_red = 0.0, inv_Ii = 0.0, inv_Ij = 0.0;
   };
   bool contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p, Contact& out) const;
   bool wall_contact(const Geometry& geo, const Spheres& s, std::size_t i, int side,
