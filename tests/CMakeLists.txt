@@ -35,3 +35,13 @@ foreach(src ${SPHLUB_TEST_SOURCES})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 1500)
   endif()
 endforeach()
+
+# The user-facing LAMMPS cross-check of README ("Cross-checking a configuration with LAMMPS"),
+# run end to end when LAMMPS's `lmp` is installed.
+find_program(SPHLUB_LMP lmp)
+if(SPHLUB_LMP)
+  add_test(NAME crosscheck_example_lammps
+    COMMAND bash ${PROJECT_SOURCE_DIR}/data/examples/lammps_crosscheck/run_example.sh
+            $<TARGET_FILE:sphlub> ${CMAKE_BINARY_DIR}/crosscheck_example)
+  set_tests_properties(crosscheck_example_lammps PROPERTIES LABELS crosscheck TIMEOUT 300)
+endif()

@@ -40,18 +40,21 @@ int cmd_describe(const std::string& scene_path, const std::vector<std::string>& 
   return 0;
 }
 
-int cmd_forces(const std::string& scene_path, const std::string& json,
+void write_text(const std::string& path, const std::string& option, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, option, "cannot open the output file for writing");
+  out << text;
+  if (!out) throw InputError(path, option, "error while writing");
+  std::cout << "wrote " << path << "\n";
+}
+
+int cmd_forces(const std::string& scene_path, const std::string& json, const std::string& csv,
                const std::vector<std::string>& sets) {
   Scene sc = load_scene(scene_path, sets);
   Simulation sim(sc);
   std::cout << forces_text(sim);
-  if (!json.empty()) {
-    std::ofstream out(json);
-    if (!out) throw InputError(json, "--json", "cannot open the output file for writing");
-    out << forces_json(sim);
-    if (!out) throw InputError(json, "--json", "error while writing");
-    std::cout << "wrote " << json << "\n";
-  }
+  if (!json.empty()) write_text(json, "--json", forces_json(sim));
+  if (!csv.empty()) write_text(csv, "--csv", forces_csv(sim));
   return 0;
 }
 
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("sphlub ") + SPHLUB_VERSION);
 
-  std::string scene, out_dir = "sphlub_out", json;
+  std::string scene, out_dir = "sphlub_out", json, csv;
   std::vector<std::string> sets;
   auto* run = app.add_subcommand("run", "run a scene (default: the embedded default scene)");
   run->add_option("scene", scene, "scene TOML file or embedded scene name");
@@ -76,6 +79,8 @@ int main(int argc, char** argv) {
   auto* forces = app.add_subcommand("forces", "evaluate the effects on the initial state");
   forces->add_option("scene", scene, "scene TOML file or embedded scene name")->required();
   forces->add_option("--json", json, "write per-sphere forces and torques to this JSON file");
+  forces->add_option("--csv", csv,
+                     "write the total force and torque per sphere (id,fx,fy,fz,tx,ty,tz) as CSV");
   forces->add_option("--set", sets, "override a scene key");
 
   std::vector<std::string> cases;
@@ -96,7 +101,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmd_run(scene, out_dir, sets);
     if (*desc) return cmd_describe(scene, sets);
-    if (*forces) return cmd_forces(scene, json, sets);
+    if (*forces) return cmd_forces(scene, json, csv, sets);
     if (*val) return run_validation_cli(cases, quick, json, val->count("--out") ? out_dir : "");
     if (*scenes) {
       for (const std::string& n : embedded_scene_names()) std::cout << n << "\n";

@@ -134,6 +134,23 @@ std::string describe_json(const Simulation& sim) {
   return o;
 }
 
+std::string forces_csv(Simulation& sim) {
+  sim.evaluate();
+  const Spheres& s = sim.spheres();
+  std::string o = "# sphlub forces; scene " + sim.scene().name +
+                  "; force in F0, torque in F0 a; totals over all effects\nid,fx,fy,fz,tx,ty,tz\n";
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (const ForceComponent& c : sim.force_field().components) {
+      f += c.force[i];
+      t += c.torque[i];
+    }
+    o += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", i + 1, f.x(), f.y(),
+                     f.z(), t.x(), t.y(), t.z());
+  }
+  return o;
+}
+
 std::string forces_json(Simulation& sim) {
   sim.evaluate();
   const auto& ff = sim.force_field();

@@ -17,6 +17,10 @@ std::string describe_json(const Simulation& sim);
 std::string forces_json(Simulation& sim);
 // A short table of the same for the terminal.
 std::string forces_text(Simulation& sim);
+// One CSV row per sphere in input order (a LAMMPS data file: sorted by atom ID), id = 1-based
+// index (the atom ID when the IDs are 1..N), then
+// the total force and torque over all effects: id,fx,fy,fz,tx,ty,tz (17 significant digits).
+std::string forces_csv(Simulation& sim);
 
 // Writes summary.json, timeseries.csv, gap_samples.csv, scene.toml and SVG plots into `dir`.
 void write_run_outputs(const std::string& dir, const Simulation& sim, const RunResult& res);
