@@ -42,7 +42,9 @@ constexpr double kPhi = 0.4;
 constexpr double kDt = 1e-7;
 constexpr int kLammpsStepsPerIteration = 10;
 
-double box_side(int n) { return std::cbrt(n * (4.0 / 3.0) * sphlub::kPi / kPhi); }
+double box_side(int n) {
+  return std::cbrt(n * (4.0 / 3.0) * sphlub::kPi / kPhi);
+}
 
 std::string num(double v) {
   char buf[32];
@@ -64,7 +66,8 @@ const Spheres& configuration(int n) {
   static std::map<int, Spheres> cache;
   auto it = cache.find(n);
   if (it != cache.end()) return it->second;
-  const sphlub::Scene scene = sphlub::parse_scene(scene_text(n, "squeeze", "explicit"), "<bench>", "");
+  const sphlub::Scene scene =
+      sphlub::parse_scene(scene_text(n, "squeeze", "explicit"), "<bench>", "");
   Spheres s = sphlub::build_spheres(scene);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -79,7 +82,8 @@ Simulation& sphlub_sim(int n, const std::string& model, const std::string& integ
   static std::map<std::tuple<int, std::string, std::string>, std::unique_ptr<Simulation>> cache;
   auto& slot = cache[{n, model, integrator}];
   if (!slot) {
-    const sphlub::Scene scene = sphlub::parse_scene(scene_text(n, model, integrator), "<bench>", "");
+    const sphlub::Scene scene =
+        sphlub::parse_scene(scene_text(n, model, integrator), "<bench>", "");
     slot = std::make_unique<Simulation>(scene, configuration(n));
   }
   return *slot;
@@ -153,8 +157,8 @@ std::map<std::tuple<std::string, std::string, int>, double>& timings() {
 }
 
 template <class F>
-void timed_loop(benchmark::State& state, const std::string& what, const std::string& model,
-                int n, int steps_per_iteration, F body) {
+void timed_loop(benchmark::State& state, const std::string& what, const std::string& model, int n,
+                int steps_per_iteration, F body) {
   body();  // warm: caches, adaptive sweep count
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
@@ -207,8 +211,8 @@ const bool kRegistered = [] {
     sizes(benchmark::RegisterBenchmark(("BM_SphlubForce/" + model).c_str(), BM_SphlubForce, model));
     sizes(benchmark::RegisterBenchmark(("BM_SphlubExplicit/" + model).c_str(), BM_SphlubExplicit,
                                        model));
-    sizes(benchmark::RegisterBenchmark(("BM_SphlubSplitting/" + model).c_str(),
-                                       BM_SphlubSplitting, model));
+    sizes(benchmark::RegisterBenchmark(("BM_SphlubSplitting/" + model).c_str(), BM_SphlubSplitting,
+                                       model));
   }
   return true;
 }();
@@ -224,11 +228,11 @@ void print_ratios() {
         auto it = t.find({w, model, n});
         return it == t.end() ? std::nan("") : it->second;
       };
-      const double l = get("lammps_step"), f = get("sphlub_force"),
-                   e = get("sphlub_explicit_step"), s = get("sphlub_splitting_step");
+      const double l = get("lammps_step"), f = get("sphlub_force"), e = get("sphlub_explicit_step"),
+                   s = get("sphlub_splitting_step");
       if (std::isnan(l)) continue;
-      std::printf("%-13s %7d %11.3e %11.3e %7.2f %11.3e %7.2f %11.3e %7.2f\n", model.c_str(), n,
-                  l, f, l / f, e, l / e, s, l / s);
+      std::printf("%-13s %7d %11.3e %11.3e %7.2f %11.3e %7.2f %11.3e %7.2f\n", model.c_str(), n, l,
+                  f, l / f, e, l / e, s, l / s);
     }
   }
   std::printf("ratio = LAMMPS time / sphlub time (> 1: sphlub faster)\n");

@@ -81,8 +81,8 @@ TEST(CrosscheckLammps, LubricationForcesAndTorques) {
       const std::vector<Vec3> t_ref = f.read_vec3(g + "/torque");
       const double df = refdata::max_relative_deviation(fc.force, f_ref);
       const double dt = refdata::max_relative_deviation(fc.torque, t_ref);
-      std::cout << std::filesystem::path(path).filename().string() << " " << name
-                << ": force dev " << df << ", torque dev " << dt << " ("
+      std::cout << std::filesystem::path(path).filename().string() << " " << name << ": force dev "
+                << df << ", torque dev " << dt << " ("
                 << f.read_attr_string(g, "reference_settings") << ")\n";
       EXPECT_LE(df, kForceTolerance) << name;
       EXPECT_LE(dt, kForceTolerance) << name;
@@ -112,8 +112,8 @@ TEST(CrosscheckLammps, NeighbourPairSets) {
         dmax = std::max(dmax, std::abs(r - ref.dist[k]));
       }
       std::cout << std::filesystem::path(path).filename().string() << " pairs " << name << ": "
-                << ref.ij.size() << " pairs, identical sets: " << (mine == ref.ij)
-                << ", max |dr| " << dmax << "\n";
+                << ref.ij.size() << " pairs, identical sets: " << (mine == ref.ij) << ", max |dr| "
+                << dmax << "\n";
       EXPECT_LE(dmax, kDistanceTolerance) << name;
     }
   }

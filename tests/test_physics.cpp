@@ -164,8 +164,8 @@ TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
       // The oracle's LU solve of M + dt R loses digits with its condition number, ~ 1 + dt
       // |R| / min(m, I): the tolerance is a few hundred eps times that.
       const double r_norm = (k.sq + k.sh + k.pu) * 4.0 * std::max({1.0, ai * ai, aj * aj});
-      const double m_min = std::min({before.mass[p.i], before.mass[p.j], before.inertia[p.i],
-                                     before.inertia[p.j]});
+      const double m_min =
+          std::min({before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j]});
       const double tol = 300.0 * 2.2e-16 * (1.0 + dt * r_norm / m_min);
       const double scale = 1.0 + before.v[p.i].norm() + before.omega[p.i].norm() +
                            before.v[p.j].norm() + before.omega[p.j].norm();

@@ -65,8 +65,8 @@ const std::vector<double> kPairCutoffs = {2.5, 3.0};
 class Lammps {
  public:
   explicit Lammps(const std::string& log) {
-    std::vector<std::string> args = {"sphlub_ref_lammps", "-screen", "none", "-log", log,
-                                     "-nocite"};
+    std::vector<std::string> args = {
+        "sphlub_ref_lammps", "-screen", "none", "-log", log, "-nocite"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     h_ = lammps_open_no_mpi(static_cast<int>(argv.size()), argv.data(), nullptr);
@@ -152,16 +152,15 @@ void build_packing(Lammps& lmp, const ConfigSpec& c, const Box& box, std::int64_
   lmp.cmd("comm_modify vel yes");
   lmp.cmd("neighbor 0.3 bin");
   lmp.cmd("neigh_modify every 1 delay 0 check yes");
-  lmp.cmd("region box block 0 " + num(lx0) + " 0 " + num(lx0) + " 0 " +
-          num(lz0));
+  lmp.cmd("region box block 0 " + num(lx0) + " 0 " + num(lx0) + " 0 " + num(lz0));
   lmp.cmd("create_box 1 box");
   if (c.walls) {
     lmp.cmd("region inner block INF INF INF INF 1.01 " + num(lz0 - 1.01));
-    lmp.cmd("create_atoms 1 random " + std::to_string(c.n) + " " + std::to_string(seed % 900000 + 1) +
-            " inner");
+    lmp.cmd("create_atoms 1 random " + std::to_string(c.n) + " " +
+            std::to_string(seed % 900000 + 1) + " inner");
   } else {
-    lmp.cmd("create_atoms 1 random " + std::to_string(c.n) + " " + std::to_string(seed % 900000 + 1) +
-            " NULL");
+    lmp.cmd("create_atoms 1 random " + std::to_string(c.n) + " " +
+            std::to_string(seed % 900000 + 1) + " NULL");
   }
   lmp.cmd("set type 1 diameter 2.0");
   lmp.cmd("set type 1 density 1.0");
@@ -199,7 +198,8 @@ double pair_gap(const Box& box, const Spheres& s, int i, int j) {
 // Smallest sphere-sphere gap (and sphere-wall gap if walls).
 double min_gap(const Box& box, const Spheres& s, bool walls) {
   double g = 1e300;
-  for (const IndexPair& p : brute_force_pairs(box, s.x, 2.5)) g = std::min(g, pair_gap(box, s, p.i, p.j));
+  for (const IndexPair& p : brute_force_pairs(box, s.x, 2.5))
+    g = std::min(g, pair_gap(box, s, p.i, p.j));
   if (walls)
     for (std::size_t i = 0; i < s.size(); ++i)
       g = std::min({g, s.x[i].z() - 1.0, box.length.z() - s.x[i].z() - 1.0});
@@ -277,10 +277,10 @@ refdata::PairList list_pairs(Lammps& lmp, double rc) {
     std::cerr << "sphlub_ref_lammps: property/local and pair/local differ in rows\n";
     std::exit(1);
   }
-  auto** ids = static_cast<double**>(lammps_extract_compute(h, "plist", LMP_STYLE_LOCAL,
-                                                            LMP_TYPE_ARRAY));
-  auto* dist = static_cast<double*>(lammps_extract_compute(h, "pdist", LMP_STYLE_LOCAL,
-                                                           LMP_TYPE_VECTOR));
+  auto** ids =
+      static_cast<double**>(lammps_extract_compute(h, "plist", LMP_STYLE_LOCAL, LMP_TYPE_ARRAY));
+  auto* dist =
+      static_cast<double*>(lammps_extract_compute(h, "pdist", LMP_STYLE_LOCAL, LMP_TYPE_VECTOR));
   std::vector<std::pair<IndexPair, double>> rows;
   for (int k = 0; k < rows_ids; ++k) {
     const int a = static_cast<int>(ids[k][0]) - 1, b = static_cast<int>(ids[k][1]) - 1;
@@ -420,10 +420,9 @@ int main(int argc, char** argv) {
     }
   }
   std::filesystem::create_directories(out_dir);
-  const std::string log =
-      (std::filesystem::temp_directory_path() / ("sphlub_ref_lammps_" + std::to_string(seed) +
-                                                 ".log"))
-          .string();
+  const std::string log = (std::filesystem::temp_directory_path() /
+                           ("sphlub_ref_lammps_" + std::to_string(seed) + ".log"))
+                              .string();
   std::cout << "sphlub_ref_lammps: seed " << seed << ", LAMMPS log " << log << std::endl;
   const std::vector<ConfigSpec> stored = {
       {"periodic_phi0.10_n200", 0.10, 200, false, 0},
@@ -437,6 +436,7 @@ int main(int argc, char** argv) {
       {"live_walls_phi0.45_n300", 0.45, 300, true, 8.0},
   };
   std::int64_t k = 0;
-  for (const ConfigSpec& c : live ? small : stored) make_file(c, seed + 1000 * k++, out_dir, command, log);
+  for (const ConfigSpec& c : live ? small : stored)
+    make_file(c, seed + 1000 * k++, out_dir, command, log);
   return 0;
 }

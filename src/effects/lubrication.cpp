@@ -156,8 +156,8 @@ double Lubrication::eta_factor(const Contact& k, const Vec3& v_rel) const {
   return rheology_.eta0() * rheology_.viscosity_ratio(gap_shear_rate(k.h, k.a_red, k.n, v_rel));
 }
 
-double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p,
-                                      bool wall, double gap, const Vec3& n) const {
+double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p, bool wall,
+                                      double gap, const Vec3& n) const {
   if (!(gap < p_.h_cut)) return 0.0;
   Contact k;
   k.h = gap;

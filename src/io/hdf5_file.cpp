@@ -10,7 +10,9 @@ namespace sphlub::h5 {
 namespace {
 
 // HDF5 prints its own error stack by default; the errors are reported as InputError instead.
-void silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void silence() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 struct Handle {  // closes any HDF5 object id on scope exit
   hid_t id;
@@ -33,8 +35,9 @@ File::File(const std::string& path, Mode mode) : path_(path) {
   hid_t id = mode == Mode::kRead ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
                                  : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0)
-    throw InputError(path, "", mode == Mode::kRead ? "cannot open as an HDF5 file for reading"
-                                                   : "cannot create the HDF5 file");
+    throw InputError(path, "",
+                     mode == Mode::kRead ? "cannot open as an HDF5 file for reading"
+                                         : "cannot create the HDF5 file");
   id_ = id;
 }
 
@@ -66,8 +69,8 @@ std::vector<std::string> File::members(const std::string& group) const {
   H5Gget_info(g.id, &info);
   std::vector<std::string> names;
   for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t len = H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0,
-                                           H5P_DEFAULT);
+    const ssize_t len =
+        H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
     std::string name(static_cast<std::size_t>(len), '\0');
     H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1,
                        H5P_DEFAULT);
@@ -105,8 +108,8 @@ void write_array(hid_t file, const std::string& path, const std::string& name, h
 }
 
 template <class T>
-std::vector<T> read_array(hid_t file, const std::string& path, const std::string& name,
-                          hid_t type, std::vector<std::size_t>* dims) {
+std::vector<T> read_array(hid_t file, const std::string& path, const std::string& name, hid_t type,
+                          std::vector<std::size_t>* dims) {
   Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) throw InputError(path, name, "no such dataset");
   Handle space{H5Dget_space(ds.id), H5Sclose};
@@ -144,8 +147,7 @@ std::vector<double> File::read_double(const std::string& dataset,
 }
 std::vector<std::int64_t> File::read_int(const std::string& dataset,
                                          std::vector<std::size_t>* dims) const {
-  return read_array<std::int64_t>(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64,
-                                  dims);
+  return read_array<std::int64_t>(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64, dims);
 }
 std::vector<Vec3> File::read_vec3(const std::string& dataset) const {
   std::vector<std::size_t> dims;
@@ -186,8 +188,7 @@ void File::write_attr(const std::string& object, const std::string& name, double
 
 bool File::has_attr(const std::string& object, const std::string& name) const {
   return exists(object) &&
-         H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) >
-             0;
+         H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
 std::string File::read_attr_string(const std::string& object, const std::string& name) const {
@@ -197,7 +198,8 @@ std::string File::read_attr_string(const std::string& object, const std::string&
   if (a.id < 0) fail(object, "no attribute '" + name + "'");
   Handle type{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + name + "' is not a string");
-  if (H5Tis_variable_str(type.id) > 0) fail(object, "variable-length string attributes unsupported");
+  if (H5Tis_variable_str(type.id) > 0)
+    fail(object, "variable-length string attributes unsupported");
   std::string s(H5Tget_size(type.id), '\0');
   H5Aread(a.id, type.id, s.data());
   s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
@@ -210,7 +212,8 @@ double File::read_attr_double(const std::string& object, const std::string& name
            H5Aclose};
   if (a.id < 0) fail(object, "no attribute '" + name + "'");
   double v = 0.0;
-  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0) fail(object, "attribute '" + name + "' not numeric");
+  if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0)
+    fail(object, "attribute '" + name + "' not numeric");
   return v;
 }
 
