@@ -2,12 +2,15 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
+#include <memory>
 #include <fstream>
 #include <iostream>
 
 #include "core/error.hpp"
 #include "sim/report.hpp"
 #include "sim/simulation.hpp"
+#include "sim/trajectory.hpp"
 #include "validation/validation.hpp"
 
 using namespace sphlub;
@@ -21,7 +24,12 @@ int cmd_run(const std::string& scene_path, const std::string& out_dir,
   std::cerr << describe_text(sim);
   std::cerr << fmt::format("running {} steps ({} spheres) -> {}\n", sim.derived().steps,
                            sim.derived().n, out_dir);
-  RunResult res = sim.run(sc.output.progress ? &std::cerr : nullptr);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw InputError(out_dir, "--out", "cannot create the output folder: " + ec.message());
+  std::unique_ptr<TrajectoryWriter> traj;
+  if (sc.output.trajectory_every > 0) traj = std::make_unique<TrajectoryWriter>(out_dir, sim);
+  RunResult res = sim.run(sc.output.progress ? &std::cerr : nullptr, traj.get());
   write_run_outputs(out_dir, sim, res);
   std::cout << fmt::format(
       "eta_r = {:.4f} +- {:.4f}  (gdot_eff = {:.5g}, nominal {:.5g}; gdot* = {:.4g}; phi = {:.4f}; "
@@ -29,7 +37,9 @@ int cmd_run(const std::string& scene_path, const std::string& out_dir,
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
       sim.derived().phi, sim.derived().n, res.steps, res.wall_seconds, res.min_gap,
       res.momentum_residual);
-  std::cout << "outputs: " << out_dir << "/summary.json, timeseries.csv, gap_samples.csv, *.svg\n";
+  std::cout << "outputs: " << out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
+            << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")
+            << (traj ? "trajectory.h5 (H5MD), trajectory.xdmf (ParaView), " : "") << "*.svg\n";
   return 0;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "core/types.hpp"
 
@@ -23,6 +24,23 @@ struct Box {
         d[k] -= length[k] * std::nearbyint(d[k] / length[k]);
     }
     return d;
+  }
+
+  // Wraps like wrap(x) and adds the number of box lengths crossed to `image` (the periodic image
+  // counter: the unwrapped position is x + image * L).
+  Vec3 wrap(Vec3 x, std::array<std::int32_t, 3>& image) const {
+    for (int k = 0; k < 3; ++k) {
+      if (periodic[k]) {
+        const double f = std::floor(x[k] / length[k]);
+        x[k] -= length[k] * f;
+        image[k] += static_cast<std::int32_t>(f);
+        if (x[k] >= length[k]) {
+          x[k] = 0.0;
+          image[k] += 1;
+        }
+      }
+    }
+    return x;
   }
 
   // Wraps a position back into the primary cell in the periodic directions.

@@ -3,7 +3,9 @@
 // angular velocities in F0/(eta0 a^2), masses in eta0^2 a^3/F0, moments of inertia in eta0^2
 // a^5/F0.
 #pragma once
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "core/types.hpp"
@@ -17,6 +19,8 @@ struct Spheres {
   std::vector<double> radius;
   std::vector<double> mass;
   std::vector<double> inertia;  // moment of inertia (2/5) m a^2 for a solid sphere
+  // periodic image counters: the unwrapped centre is x + image * L (per periodic direction)
+  std::vector<std::array<std::int32_t, 3>> image;
 
   std::size_t size() const { return x.size(); }
 
@@ -27,6 +31,7 @@ struct Spheres {
     radius.resize(n, 1.0);
     mass.resize(n, 1.0);
     inertia.resize(n, 0.4);
+    image.resize(n, {0, 0, 0});
   }
 
   // Appends a sphere at rest-free state; mass and inertia from a density (units eta0^2/F0).
@@ -40,6 +45,7 @@ struct Spheres {
     radius.push_back(r);
     mass.push_back(m);
     inertia.push_back(0.4 * m * r * r);
+    image.push_back({0, 0, 0});
   }
 
   double max_radius() const {

@@ -33,6 +33,16 @@ void add_scaled(ForceComponent& a, const ForceComponent& b, double w) {
   a.virial += w * b.virial;
 }
 
+// x += h v, wrapped into the box, counting periodic images when the spheres carry them.
+void drift(const Geometry& geo, Spheres& s, double h) {
+  if (s.image.size() == s.size()) {
+    for (std::size_t i = 0; i < s.size(); ++i)
+      s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i], s.image[i]);
+  } else {
+    for (std::size_t i = 0; i < s.size(); ++i) s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i]);
+  }
+}
+
 void check_state(const Geometry& geo, const Spheres& s) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!s.x[i].allFinite() || !s.v[i].allFinite() || !s.omega[i].allFinite()) {
@@ -323,7 +333,7 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       mean[k].pair_count = c.pair_count;
       mean[k].wall_count = c.wall_count;
     }
-    for (std::size_t i = 0; i < n; ++i) s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i]);
+    drift(geo, s, h);
     if (!cons.empty()) eval_cons();
   }
   st.substeps = nsub;
@@ -344,8 +354,8 @@ StepStats Integrator::step_explicit(const Geometry& geo, Spheres& s, ForceField&
     }
     s.v[i] += (dt / s.mass[i]) * f;
     s.omega[i] += (dt / s.inertia[i]) * t;
-    s.x[i] = geo.box.wrap(s.x[i] + dt * s.v[i]);
   }
+  drift(geo, s, dt);
   nl.update(geo.box, s.x);
   return st;
 }

@@ -159,20 +159,11 @@ std::vector<Vec3> File::read_vec3(const std::string& dataset) const {
   return out;
 }
 
+// Strings are stored variable-length UTF-8 (what h5py returns as str, and what readers such as
+// MDAnalysis compare against).
 void File::write_attr(const std::string& object, const std::string& name,
                       const std::string& value) {
-  if (!exists(object)) make_group(object);
-  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
-  H5Tset_size(type.id, std::max<std::size_t>(value.size(), 1));
-  H5Tset_strpad(type.id, H5T_STR_NULLPAD);
-  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
-  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
-  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), type.id,
-                             space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-           H5Aclose};
-  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
-  const std::string buf = value.empty() ? std::string(1, '\0') : value;
-  H5Awrite(a.id, type.id, buf.data());
+  write_attr(object, name, std::vector<std::string>{value}, true);
 }
 
 void File::write_attr(const std::string& object, const std::string& name, double value) {
@@ -184,6 +175,17 @@ void File::write_attr(const std::string& object, const std::string& name, double
            H5Aclose};
   if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
   H5Awrite(a.id, H5T_NATIVE_DOUBLE, &value);
+}
+
+void File::write_attr_int(const std::string& object, const std::string& name, std::int64_t value) {
+  if (!exists(object)) make_group(object);
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
+                             H5T_NATIVE_INT64, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  H5Awrite(a.id, H5T_NATIVE_INT64, &value);
 }
 
 bool File::has_attr(const std::string& object, const std::string& name) const {
@@ -198,8 +200,16 @@ std::string File::read_attr_string(const std::string& object, const std::string&
   if (a.id < 0) fail(object, "no attribute '" + name + "'");
   Handle type{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + name + "' is not a string");
-  if (H5Tis_variable_str(type.id) > 0)
-    fail(object, "variable-length string attributes unsupported");
+  if (H5Tis_variable_str(type.id) > 0) {
+    char* p = nullptr;
+    Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
+    H5Tset_size(mem.id, H5T_VARIABLE);
+    H5Tset_cset(mem.id, H5Tget_cset(type.id));
+    if (H5Aread(a.id, mem.id, &p) < 0 || !p) fail(object, "cannot read attribute '" + name + "'");
+    std::string out(p);
+    H5free_memory(p);
+    return out;
+  }
   std::string s(H5Tget_size(type.id), '\0');
   H5Aread(a.id, type.id, s.data());
   s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
@@ -215,6 +225,115 @@ double File::read_attr_double(const std::string& object, const std::string& name
   if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0)
     fail(object, "attribute '" + name + "' not numeric");
   return v;
+}
+
+void File::write_attr(const std::string& object, const std::string& name,
+                      const std::vector<std::int64_t>& values) {
+  if (!exists(object)) make_group(object);
+  const hsize_t n = values.size();
+  Handle space{H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
+                             H5T_NATIVE_INT64, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  H5Awrite(a.id, H5T_NATIVE_INT64, values.data());
+}
+
+void File::write_attr(const std::string& object, const std::string& name,
+                      const std::vector<std::string>& values, bool scalar) {
+  if (!exists(object)) make_group(object);
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, H5T_VARIABLE);
+  H5Tset_cset(type.id, H5T_CSET_UTF8);
+  const hsize_t n = values.size();
+  Handle space{scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), type.id,
+                             space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  std::vector<const char*> ptrs;
+  for (const std::string& v : values) ptrs.push_back(v.c_str());
+  H5Awrite(a.id, type.id, ptrs.data());
+}
+
+void File::write_string(const std::string& dataset, const std::string& text) {
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, std::max<std::size_t>(text.size(), 1));
+  H5Tset_strpad(type.id, H5T_STR_NULLPAD);
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle ds{H5Dcreate2(static_cast<hid_t>(id_), dataset.c_str(), type.id, space.id, lcpl.id,
+                       H5P_DEFAULT, H5P_DEFAULT),
+            H5Dclose};
+  if (ds.id < 0) fail(dataset, "cannot create the string dataset");
+  const std::string buf = text.empty() ? std::string(1, '\0') : text;
+  H5Dwrite(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data());
+}
+
+void File::create_series(const std::string& dataset, bool integer,
+                         const std::vector<std::size_t>& frame_dims) {
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{1};
+  for (std::size_t d : frame_dims) {
+    dims.push_back(d);
+    maxdims.push_back(d);
+    chunk.push_back(std::max<std::size_t>(d, 1));
+  }
+  // small frames (scalars, 3-vectors) are chunked many frames at a time
+  const std::size_t frame = std::max<std::size_t>(product(frame_dims), 1);
+  chunk[0] = std::max<std::size_t>(1, 256 / frame);
+  Handle space{H5Screate_simple(static_cast<int>(dims.size()), dims.data(), maxdims.data()),
+               H5Sclose};
+  Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  H5Pset_chunk(dcpl.id, static_cast<int>(chunk.size()), chunk.data());
+  Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle ds{H5Dcreate2(static_cast<hid_t>(id_), dataset.c_str(),
+                       integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, space.id, lcpl.id, dcpl.id,
+                       H5P_DEFAULT),
+            H5Dclose};
+  if (ds.id < 0) fail(dataset, "cannot create the time series");
+}
+
+namespace {
+
+template <class T>
+void append_frame(hid_t file, const std::string& path, const std::string& name, hid_t type,
+                  const std::vector<T>& frame) {
+  Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) throw InputError(path, name, "no such time series");
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+  std::vector<hsize_t> count = dims, start(dims.size(), 0);
+  count[0] = 1;
+  std::size_t frame_size = 1;
+  for (std::size_t k = 1; k < dims.size(); ++k) frame_size *= dims[k];
+  if (frame.size() != frame_size) throw InputError(path, name, "frame size does not match");
+  start[0] = dims[0];
+  dims[0] += 1;
+  if (H5Dset_extent(ds.id, dims.data()) < 0) throw InputError(path, name, "cannot extend");
+  Handle fspace{H5Dget_space(ds.id), H5Sclose};
+  H5Sselect_hyperslab(fspace.id, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+  Handle mspace{H5Screate_simple(rank, count.data(), nullptr), H5Sclose};
+  if (H5Dwrite(ds.id, type, mspace.id, fspace.id, H5P_DEFAULT, frame.data()) < 0)
+    throw InputError(path, name, "cannot write the frame");
+}
+
+}  // namespace
+
+void File::append(const std::string& dataset, const std::vector<double>& frame) {
+  append_frame(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_DOUBLE, frame);
+}
+void File::append(const std::string& dataset, const std::vector<std::int64_t>& frame) {
+  append_frame(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64, frame);
+}
+
+void File::flush() {
+  H5Fflush(static_cast<hid_t>(id_), H5F_SCOPE_GLOBAL);
 }
 
 }  // namespace sphlub::h5

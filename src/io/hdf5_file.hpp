@@ -31,7 +31,23 @@ class File {
   void write(const std::string& dataset, const std::vector<Vec3>& data);  // n x 3
   void write_attr(const std::string& object, const std::string& name, const std::string& value);
   void write_attr(const std::string& object, const std::string& name, double value);
+  void write_attr_int(const std::string& object, const std::string& name, std::int64_t value);
+  void write_attr(const std::string& object, const std::string& name,
+                  const std::vector<std::int64_t>& values);
+  // string array attribute (scalar = true: one string, as a scalar attribute)
+  void write_attr(const std::string& object, const std::string& name,
+                  const std::vector<std::string>& values, bool scalar = false);
+  void write_string(const std::string& dataset, const std::string& text);  // scalar string
   void make_group(const std::string& group);
+
+  // Time series: an extendible dataset of frames of shape frame_dims ({} for scalars), chunked
+  // by frame, that append() grows by one frame.
+  void create_series(const std::string& dataset, bool integer,
+                     const std::vector<std::size_t>& frame_dims);
+  void append(const std::string& dataset, const std::vector<double>& frame);
+  void append(const std::string& dataset, const std::vector<std::int64_t>& frame);
+  // Writes HDF5's buffers to disk, so that a killed process leaves every frame so far readable.
+  void flush();
 
   // Reads a whole dataset; `dims` (if given) receives its shape.
   std::vector<double> read_double(const std::string& dataset,

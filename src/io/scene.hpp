@@ -114,9 +114,14 @@ struct OutputParams {
   double bulk_margin = 0.2;
   long blocks = 8;
   bool progress = true;
+  long trajectory_every = 500;
   template <class V>
   void visit(V& v) {
     v.integer("every", every, "1", "sample observables every this many steps", Range{1, 1e9});
+    v.integer("trajectory_every", trajectory_every, "1",
+              "write a sphere frame to trajectory.h5 (H5MD) every this many steps; 0 = no "
+              "trajectory",
+              Range{0, 1e9});
     v.integer("gap_samples", gap_samples, "1", "most (s, |n.v|, gdot_loc) pair samples kept",
               Range{0, 1e9});
     v.number("bulk_margin", bulk_margin, "1",

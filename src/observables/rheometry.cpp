@@ -12,7 +12,7 @@ double wall_shear_stress(const Geometry& geo, const ForceComponent& c) {
   return (c.wall_force[0].x() - c.wall_force[1].x()) / (2.0 * area);
 }
 
-double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin) {
+LineFit bulk_velocity_fit(const Geometry& geo, const Spheres& s, double bulk_margin) {
   const double lz = geo.box.length.z();
   std::vector<double> z, vx;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -22,8 +22,15 @@ double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin
       vx.push_back(s.v[i].x());
     }
   }
-  if (z.size() < 3) return std::numeric_limits<double>::quiet_NaN();
-  return fit_line(z, vx).slope;
+  if (z.size() < 3) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return LineFit{nan, nan, nan, z.size()};
+  }
+  return fit_line(z, vx);
+}
+
+double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin) {
+  return bulk_velocity_fit(geo, s, bulk_margin).slope;
 }
 
 std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,

@@ -9,6 +9,7 @@
 // Gap samples (s, |n.v_ij|, gdot_loc) of the lubricated pairs give the local gap shear-rate
 // statistics of the seed's Fig. 2.
 #pragma once
+#include "observables/statistics.hpp"
 #include <vector>
 
 #include "boundary/geometry.hpp"
@@ -23,6 +24,8 @@ double wall_shear_stress(const Geometry& geo, const ForceComponent& c);
 
 // Bulk shear rate from the velocity profile; NaN if fewer than 3 spheres in the bulk.
 double bulk_shear_rate(const Geometry& geo, const Spheres& s, double bulk_margin);
+// The least-squares line vx = intercept + slope z behind bulk_shear_rate (NaN if < 3 spheres).
+LineFit bulk_velocity_fit(const Geometry& geo, const Spheres& s, double bulk_margin);
 
 struct GapSample {
   double s;         // surface gap (a)

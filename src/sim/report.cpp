@@ -279,6 +279,27 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
     gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc,
                       d.gdot > 0 ? g.gdot_loc / d.gdot : 0.0);
   write_file((fs::path(dir) / "gap_samples.csv").string(), gs.str());
+  const VelocityProfile& vp = res.profile;
+  if (!vp.z.empty()) {
+    std::ostringstream vs;
+    vs << "# mean sphere velocity along x per z bin, over the samples after the transient; z in a, "
+          "vx in a F0/(eta0 a^2); scene "
+       << sim.scene().name << "\n";
+    vs << fmt::format("# fit: vx = A + B z over the bulk, A = {:.10g}, B = {:.10g}\n",
+                      vp.fit_intercept, vp.fit_slope);
+    vs << fmt::format("# bulk: {:.6g} < z < {:.6g} (bulk_margin {:.3g})\n",
+                      vp.bulk_margin * sim.geometry().box.length.z(),
+                      (1.0 - vp.bulk_margin) * sim.geometry().box.length.z(), vp.bulk_margin);
+    vs << "z,vx_mean,count,in_bulk,vx_fit\n";
+    const double lz = sim.geometry().box.length.z();
+    for (std::size_t b = 0; b < vp.z.size(); ++b) {
+      if (vp.count[b] == 0) continue;  // no sphere centre there (e.g. within a of a wall)
+      const bool bulk = vp.z[b] > vp.bulk_margin * lz && vp.z[b] < (1.0 - vp.bulk_margin) * lz;
+      vs << fmt::format("{:.8g},{:.10g},{},{},{:.10g}\n", vp.z[b], vp.vx_mean[b], vp.count[b],
+                        bulk ? 1 : 0, vp.fit_intercept + vp.fit_slope * vp.z[b]);
+    }
+    write_file((fs::path(dir) / "velocity_profile.csv").string(), vs.str());
+  }
   write_file((fs::path(dir) / "scene.toml").string(),
              "# resolved scene (after --set)\n" + sim.scene().source_text + "\n");
   write_file((fs::path(dir) / "describe.txt").string(), describe_text(sim));

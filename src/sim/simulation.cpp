@@ -34,6 +34,7 @@ Simulation::Simulation(const Scene& scene, Spheres spheres)
 
 void Simulation::init() {
   ff_.effects = scene_.effects;
+  if (spheres_.image.size() != spheres_.size()) spheres_.image.assign(spheres_.size(), {0, 0, 0});
   const std::string& file = scene_.name;
   // periodic lengths must hold the minimum image of the interaction range
   for (int k = 0; k < 3; ++k) {
@@ -83,10 +84,11 @@ void Simulation::evaluate() {
 StepStats Simulation::step() {
   StepStats st = integrator_.step(geo_, spheres_, ff_, nl_, derived_.dt);
   time_ += derived_.dt;
+  ++step_count_;
   return st;
 }
 
-RunResult Simulation::run(std::ostream* progress) {
+RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   RunResult res;
@@ -104,8 +106,19 @@ RunResult Simulation::run(std::ostream* progress) {
   auto last_print = t0;
   std::size_t gap_pairs_seen = 0;  // lubricated pairs at the previous sample
   res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+  // velocity profile bins of ~1 a over the channel, accumulated at the samples after the transient
+  VelocityProfile& prof = res.profile;
+  const double lz = geo_.box.length.z();
+  const std::size_t nbins =
+      geo_.walls.enabled ? static_cast<std::size_t>(std::max(1.0, std::round(lz))) : 0;
+  std::vector<double> vx_sum(nbins, 0.0);
+  prof.count.assign(nbins, 0);
+  prof.bulk_margin = scene_.output.bulk_margin;
+  long fits = 0;
+  if (observer) observer->on_start(*this);
   for (long k = 1; k <= derived_.steps; ++k) {
     const StepStats st = step();
+    if (observer) observer->on_step(*this, k);
     res.max_sweeps_used = std::max(res.max_sweeps_used, st.sweeps);
     res.max_substeps_used = std::max(res.max_substeps_used, st.substeps);
     for (std::size_t c = 0; c < nc; ++c) {
@@ -144,6 +157,21 @@ RunResult Simulation::run(std::ostream* progress) {
       sweeps_acc = subs_acc = 0.0;
       acc_n = 0;
       res.series.push_back(s);
+      if (nbins > 0 && k > derived_.transient_steps) {
+        for (std::size_t i = 0; i < spheres_.size(); ++i) {
+          const auto b = std::min(
+              nbins - 1, static_cast<std::size_t>(std::max(0.0, spheres_.x[i].z() / lz * nbins)));
+          vx_sum[b] += spheres_.v[i].x();
+          ++prof.count[b];
+        }
+        const LineFit fit = bulk_velocity_fit(geo_, spheres_, scene_.output.bulk_margin);
+        if (std::isfinite(fit.slope)) {
+          prof.fit_intercept += fit.intercept;
+          prof.fit_slope += fit.slope;
+          ++fits;
+        }
+      }
+      if (observer) observer->on_sample(*this, s);
       if (lub && k > derived_.transient_steps) {
         // spread the sample budget over the whole averaging window: the stride is set from the
         // pair count of the previous sample and the samples still to come
@@ -177,6 +205,16 @@ RunResult Simulation::run(std::ostream* progress) {
       progress->flush();
     }
   }
+  for (std::size_t b = 0; b < nbins; ++b) {
+    prof.z.push_back((static_cast<double>(b) + 0.5) * lz / static_cast<double>(nbins));
+    prof.vx_mean.push_back(prof.count[b] ? vx_sum[b] / static_cast<double>(prof.count[b])
+                                         : std::nan(""));
+  }
+  if (fits > 0) {
+    prof.fit_intercept /= static_cast<double>(fits);
+    prof.fit_slope /= static_cast<double>(fits);
+  }
+  if (observer) observer->on_end(*this);
   res.steps = derived_.steps;
   res.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   const Vec3 dp = total_momentum(spheres_) - p0 + wall_impulse;

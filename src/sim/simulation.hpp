@@ -40,6 +40,15 @@ struct Sample {
   double kinetic = 0.0;
 };
 
+// Bulk velocity profile averaged over the samples after the transient (runs with walls).
+struct VelocityProfile {
+  std::vector<double> z;        // bin centres (a)
+  std::vector<double> vx_mean;  // mean sphere velocity along x in the bin (a F0/(eta0 a^2))
+  std::vector<long> count;      // sphere samples in the bin
+  double fit_intercept = 0.0, fit_slope = 0.0;  // mean of the per-sample bulk fits vx = A + B z
+  double bulk_margin = 0.0;
+};
+
 struct RunResult {
   std::vector<Sample> series;
   std::vector<std::string> components;
@@ -56,6 +65,27 @@ struct RunResult {
   double momentum_residual = 0.0;  // |P_end - P_0 + sum dt F_walls| / (sum dt |F_walls| + |P|)
   long max_sweeps_used = 0;
   long max_substeps_used = 0;
+  VelocityProfile profile;
+};
+
+class Simulation;
+
+// Called by Simulation::run (e.g. to write a trajectory while the run goes on).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_start(const Simulation& sim) { (void)sim; }
+  // After each step k (1-based).
+  virtual void on_step(const Simulation& sim, long k) {
+    (void)sim;
+    (void)k;
+  }
+  // After each sample (every output.every steps and the last step).
+  virtual void on_sample(const Simulation& sim, const Sample& s) {
+    (void)sim;
+    (void)s;
+  }
+  virtual void on_end(const Simulation& sim) { (void)sim; }
 };
 
 class Simulation {
@@ -78,7 +108,8 @@ class Simulation {
   // One step; returns its statistics.
   StepStats step();
   // Runs the scene's length with sampling; progress lines go to `progress` if not null.
-  RunResult run(std::ostream* progress);
+  RunResult run(std::ostream* progress, RunObserver* observer = nullptr);
+  long step_count() const { return step_count_; }
 
  private:
   void init();
@@ -90,6 +121,7 @@ class Simulation {
   Integrator integrator_;
   Derived derived_;
   double time_ = 0.0;
+  long step_count_ = 0;
 };
 
 }  // namespace sphlub
