@@ -59,7 +59,15 @@ add_custom_command(OUTPUT ${SPHLUB_EMBEDDED}
           -DSPHLUB_SCENE_OUT=${SPHLUB_EMBEDDED} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
   DEPENDS ${SPHLUB_SCENES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_scenes.cmake
   COMMENT "Embedding example scenes")
-add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED})
+# The plotting script run by `sphlub plot` is compiled in too, so the binary works anywhere.
+set(SPHLUB_PLOT_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_plot_script.cpp)
+add_custom_command(OUTPUT ${SPHLUB_PLOT_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DSPHLUB_EMBED_INPUT=${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_run.py
+          -DSPHLUB_EMBED_SYMBOL=embedded_plot_script -DSPHLUB_EMBED_OUT=${SPHLUB_PLOT_EMBEDDED}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_run.py ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding scripts/plot_run.py")
+add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED} ${SPHLUB_PLOT_EMBEDDED})
 add_library(sphlub::core ALIAS sphlub_core)
 target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt

@@ -5,7 +5,10 @@ set -euo pipefail
 PKGS=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev
       googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
       # reference codes for the cross-checks (tests/test_crosscheck*.cpp, reference/drivers/)
-      lammps liblammps-dev libopenmm-dev libopenmm-plugins)
+      lammps liblammps-dev libopenmm-dev libopenmm-plugins
+      # clients of the run outputs (tests/clients/, `sphlub plot`): h5py, MDAnalysis, ParaView
+      # under Xvfb, matplotlib; Debian's /usr/bin/python3
+      python3-h5py python3-mdanalysis python3-paraview xvfb xauth python3-matplotlib)
 missing=()
 for p in "${PKGS[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -45,3 +45,55 @@ if(SPHLUB_LMP)
             $<TARGET_FILE:sphlub> ${CMAKE_BINARY_DIR}/crosscheck_example)
   set_tests_properties(crosscheck_example_lammps PROPERTIES LABELS crosscheck TIMEOUT 300)
 endif()
+
+# Real clients of the run outputs (label `clients`): h5py checks the H5MD layout, MDAnalysis reads
+# the trajectory, ParaView (pvpython under Xvfb) opens the XDMF and renders a PNG, and
+# `sphlub plot` draws the run with matplotlib. Each runs when its Debian package is present
+# (scripts/setup_deps.sh installs them) on one short run made by the fixture below.
+set(SPHLUB_PY /usr/bin/python3)
+function(sphlub_python_has module out)
+  execute_process(COMMAND ${SPHLUB_PY} -c "import ${module}" RESULT_VARIABLE rc OUTPUT_QUIET
+                  ERROR_QUIET)
+  if(rc EQUAL 0)
+    set(${out} ON PARENT_SCOPE)
+  else()
+    set(${out} OFF PARENT_SCOPE)
+  endif()
+endfunction()
+set(clients_dir ${CMAKE_BINARY_DIR}/clients_run)
+add_test(NAME clients_make_run
+  COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:sphlub> run ld_default --out ${clients_dir}
+          --set run.strain=0.2 --set run.transient_strain=0.05 --set output.trajectory_every=100
+          --set output.progress=false)
+set_tests_properties(clients_make_run PROPERTIES LABELS clients TIMEOUT 300
+  FIXTURES_SETUP clients_run)
+sphlub_python_has(h5py SPHLUB_HAVE_H5PY)
+sphlub_python_has(MDAnalysis SPHLUB_HAVE_MDA)
+sphlub_python_has(matplotlib SPHLUB_HAVE_MPL)
+find_program(SPHLUB_PVPYTHON pvpython)
+find_program(SPHLUB_XVFB xvfb-run)
+message(STATUS "sphlub: clients h5py ${SPHLUB_HAVE_H5PY}, MDAnalysis ${SPHLUB_HAVE_MDA}, "
+               "matplotlib ${SPHLUB_HAVE_MPL}, pvpython ${SPHLUB_PVPYTHON}")
+set(clients_src ${CMAKE_CURRENT_SOURCE_DIR}/clients)
+if(SPHLUB_HAVE_H5PY)
+  add_test(NAME clients_h5md_layout COMMAND ${SPHLUB_PY} ${clients_src}/check_h5md.py ${clients_dir})
+  set_tests_properties(clients_h5md_layout PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run)
+endif()
+if(SPHLUB_HAVE_H5PY AND SPHLUB_HAVE_MDA)
+  add_test(NAME clients_mdanalysis
+    COMMAND ${SPHLUB_PY} ${clients_src}/check_mdanalysis.py ${clients_dir})
+  set_tests_properties(clients_mdanalysis PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run)
+endif()
+if(SPHLUB_PVPYTHON AND SPHLUB_XVFB AND SPHLUB_HAVE_H5PY)
+  # pvpython needs an X server to render: Xvfb with a 24-bit screen (GLX)
+  add_test(NAME clients_paraview
+    COMMAND ${SPHLUB_XVFB} -a -s "-screen 0 1280x1024x24" ${SPHLUB_PVPYTHON}
+            ${clients_src}/check_paraview.py ${clients_dir})
+  set_tests_properties(clients_paraview PROPERTIES LABELS clients TIMEOUT 300
+    FIXTURES_REQUIRED clients_run RESOURCE_LOCK xvfb)
+endif()
+if(SPHLUB_HAVE_MPL)
+  add_test(NAME clients_plot COMMAND $<TARGET_FILE:sphlub> plot ${clients_dir})
+  set_tests_properties(clients_plot PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run
+    PASS_REGULAR_EXPRESSION "gap_shear_rates.png")
+endif()

@@ -1,11 +1,14 @@
 // sphlub command-line interface: run, describe, forces, validate.
 #include <fmt/format.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
-#include <memory>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "core/error.hpp"
 #include "sim/report.hpp"
@@ -14,6 +17,10 @@
 #include "validation/validation.hpp"
 
 using namespace sphlub;
+
+namespace sphlub {
+const char* embedded_plot_script();  // generated from scripts/plot_run.py
+}
 
 namespace {
 
@@ -68,6 +75,33 @@ int cmd_forces(const std::string& scene_path, const std::string& json, const std
   return 0;
 }
 
+// `sphlub plot RUN_DIR`: the embedded scripts/plot_run.py, run with Debian's Python (which has
+// matplotlib from python3-matplotlib; a python3 earlier on PATH may be another build).
+int cmd_plot(const std::string& run_dir, const std::string& out) {
+  if (!std::filesystem::is_directory(run_dir))
+    throw InputError(run_dir, "RUN_DIR", "not a folder (give the --out folder of a sphlub run)");
+  const std::string python = "/usr/bin/python3";
+  if (!std::filesystem::exists(python))
+    throw InputError(python, "", "not found: install python3 and python3-matplotlib");
+  const auto script = std::filesystem::temp_directory_path() /
+                      fmt::format("sphlub_plot_run_{}.py", static_cast<long>(::getpid()));
+  {
+    std::ofstream f(script);
+    if (!f) throw InputError(script.string(), "", "cannot write the plotting script");
+    f << embedded_plot_script();
+  }
+  auto quote = [](const std::string& a) {
+    std::string q = "'";
+    for (char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string cmd = python + " " + quote(script.string()) + " " + quote(run_dir);
+  if (!out.empty()) cmd += " --out " + quote(out);
+  const int rc = std::system(cmd.c_str());
+  std::filesystem::remove(script);
+  return rc == 0 ? 0 : 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -102,6 +136,10 @@ int main(int argc, char** argv) {
   val->add_option("--out", out_dir, "folder for the case reports and plots");
 
   auto* scenes = app.add_subcommand("scenes", "list the embedded example scenes");
+  std::string run_dir, plot_out;
+  auto* plot = app.add_subcommand("plot", "PNG plots of a run folder (needs python3-matplotlib)");
+  plot->add_option("run_dir", run_dir, "the --out folder of a sphlub run")->required();
+  plot->add_option("--out", plot_out, "folder for the PNGs (default: the run folder)");
 
   try {
     app.parse(argc, argv);
@@ -113,6 +151,7 @@ int main(int argc, char** argv) {
     if (*desc) return cmd_describe(scene, sets);
     if (*forces) return cmd_forces(scene, json, csv, sets);
     if (*val) return run_validation_cli(cases, quick, json, val->count("--out") ? out_dir : "");
+    if (*plot) return cmd_plot(run_dir, plot_out);
     if (*scenes) {
       for (const std::string& n : embedded_scene_names()) std::cout << n << "\n";
       return 0;

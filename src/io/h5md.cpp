@@ -94,7 +94,9 @@ void H5mdWriter::write_observable(const std::string& name, long step, double tim
   f_.append(g + "/value", value);
 }
 
-void H5mdWriter::flush() { f_.flush(); }
+void H5mdWriter::flush() {
+  f_.flush();
+}
 
 void H5mdWriter::write_xdmf(const std::string& xdmf_path) const {
   // Polyvertex grids, one per frame, whose geometry and attributes are hyperslabs of the H5MD
@@ -130,8 +132,8 @@ void H5mdWriter::write_xdmf(const std::string& xdmf_path) const {
         "Format=\"HDF\">{}:/particles/spheres/radius</DataItem>\n        </Attribute>\n",
         n_, h5);
     for (const char* name : {"velocity", "angular_velocity"}) {
-      x += fmt::format(
-          "        <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">\n", name);
+      x += fmt::format("        <Attribute Name=\"{}\" AttributeType=\"Vector\" Center=\"Node\">\n",
+                       name);
       x += slab(k, fmt::format("/particles/spheres/{}/value", name), 3, "Float");
       x += "        </Attribute>\n";
     }

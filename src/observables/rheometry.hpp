@@ -9,8 +9,8 @@
 // Gap samples (s, |n.v_ij|, gdot_loc) of the lubricated pairs give the local gap shear-rate
 // statistics of the seed's Fig. 2.
 #pragma once
-#include "observables/statistics.hpp"
 #include <vector>
+#include "observables/statistics.hpp"
 
 #include "boundary/geometry.hpp"
 #include "core/spheres.hpp"

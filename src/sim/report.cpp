@@ -1,5 +1,7 @@
 #include "sim/report.hpp"
 
+#include "io/sphere_files.hpp"
+
 #include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
@@ -300,6 +302,8 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
     }
     write_file((fs::path(dir) / "velocity_profile.csv").string(), vs.str());
   }
+  // the final state, loadable as a scene's spheres (source = "csv", velocities = "file")
+  write_sphere_csv((fs::path(dir) / "spheres_final.csv").string(), sim.spheres());
   write_file((fs::path(dir) / "scene.toml").string(),
              "# resolved scene (after --set)\n" + sim.scene().source_text + "\n");
   write_file((fs::path(dir) / "describe.txt").string(), describe_text(sim));

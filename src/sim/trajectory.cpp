@@ -15,8 +15,8 @@ TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Simulation& sim
     : h5_((std::filesystem::path(dir) / "trajectory.h5").string()),
       xdmf_((std::filesystem::path(dir) / "trajectory.xdmf").string()),
       every_(sim.scene().output.trajectory_every) {
-  w_ = std::make_unique<H5mdWriter>(h5_, sim.geometry().box, sim.spheres(),
-                                    sim.scene().source_text, describe_text(sim));
+  w_ = std::make_unique<H5mdWriter>(h5_, sim.geometry().box, sim.spheres(), sim.scene().source_text,
+                                    describe_text(sim));
   last_flush_ = std::chrono::steady_clock::now();
 }
 
@@ -29,7 +29,9 @@ void TrajectoryWriter::frame(const Simulation& sim) {
   last_flush_ = std::chrono::steady_clock::now();
 }
 
-void TrajectoryWriter::on_start(const Simulation& sim) { frame(sim); }
+void TrajectoryWriter::on_start(const Simulation& sim) {
+  frame(sim);
+}
 
 void TrajectoryWriter::on_step(const Simulation& sim, long k) {
   if (every_ > 0 && k % every_ == 0) frame(sim);
