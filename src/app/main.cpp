@@ -25,12 +25,16 @@ const char* embedded_plot_script();  // generated from scripts/plot_run.py
 namespace {
 
 int cmd_run(const std::string& scene_path, const std::string& out_dir,
-            const std::vector<std::string>& sets) {
+            const std::vector<std::string>& sets, bool quiet) {
   Scene sc = load_scene(scene_path, sets);
+  if (quiet) sc.output.progress = false;
   Simulation sim(sc);
-  std::cerr << describe_text(sim);
-  std::cerr << fmt::format("running {} steps ({} spheres) -> {}\n", sim.derived().steps,
-                           sim.derived().n, out_dir);
+  sim.set_progress_tty(::isatty(STDERR_FILENO) != 0);
+  if (!quiet) {
+    std::cerr << describe_text(sim);
+    std::cerr << fmt::format("running {} steps ({} spheres) -> {}\n", sim.derived().steps,
+                             sim.derived().n, out_dir);
+  }
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir, "--out", "cannot create the output folder: " + ec.message());
@@ -44,6 +48,15 @@ int cmd_run(const std::string& scene_path, const std::string& out_dir,
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
       sim.derived().phi, sim.derived().n, res.steps, res.wall_seconds, res.min_gap,
       res.momentum_residual);
+  const RunWarnings& w = res.warnings;
+  if (w.any() || w.substeps_redone > 0) {
+    std::cout << fmt::format(
+        "warnings: {} steps with unconverged sweeps (sweep_tol {:g}, max_sweeps {}), {} steps "
+        "with the sub-step count capped (max_substeps {}), {} samples with a gap below the "
+        "lubrication floor h_min; {} sub-steps redone to resolve closing gaps (normal)\n",
+        w.unconverged_sweeps, sc.integrator.sweep_tol, sc.integrator.max_sweeps,
+        w.substeps_capped, sc.integrator.max_substeps, w.gap_below_floor, w.substeps_redone);
+  }
   std::cout << "outputs: " << out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
             << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")
             << (traj ? "trajectory.h5 (H5MD), trajectory.xdmf (ParaView), " : "") << "*.svg\n";
@@ -115,6 +128,8 @@ int main(int argc, char** argv) {
   run->add_option("scene", scene, "scene TOML file or embedded scene name");
   run->add_option("--out", out_dir, "output folder")->capture_default_str();
   run->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
+  bool quiet = false;
+  run->add_flag("--quiet", quiet, "no progress and no scene description on stderr");
 
   auto* desc = app.add_subcommand("describe", "print the resolved scene");
   desc->add_option("scene", scene, "scene TOML file or embedded scene name");
@@ -147,7 +162,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*run) return cmd_run(scene, out_dir, sets);
+    if (*run) return cmd_run(scene, out_dir, sets, quiet);
     if (*desc) return cmd_describe(scene, sets);
     if (*forces) return cmd_forces(scene, json, csv, sets);
     if (*val) return run_validation_cli(cases, quick, json, val->count("--out") ? out_dir : "");

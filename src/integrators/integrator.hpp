@@ -75,6 +75,9 @@ class Integrator {
   };
   explicit Integrator(const IntegratorParams& p) : p_(p) {}
   const IntegratorParams& params() const { return p_; }
+  // The adaptive sweep count carried from step to step (part of a checkpoint).
+  long sweep_count() const { return n_sweep_; }
+  void set_sweep_count(long n) { n_sweep_ = n; }
 
   // Evaluates every effect on the current state into ff.components (used at start and by the
   // explicit scheme).

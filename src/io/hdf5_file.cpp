@@ -216,6 +216,19 @@ std::string File::read_attr_string(const std::string& object, const std::string&
   return s;
 }
 
+std::string File::read_string(const std::string& dataset) const {
+  Handle ds{H5Dopen2(static_cast<hid_t>(id_), dataset.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) fail(dataset, "no such dataset");
+  Handle type{H5Dget_type(ds.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
+    fail(dataset, "not a fixed-length string dataset");
+  std::string s(H5Tget_size(type.id), '\0');
+  if (H5Dread(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0)
+    fail(dataset, "cannot read the string");
+  s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
+  return s;
+}
+
 double File::read_attr_double(const std::string& object, const std::string& name) const {
   Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
                            H5P_DEFAULT),

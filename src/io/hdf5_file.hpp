@@ -56,6 +56,7 @@ class File {
                                      std::vector<std::size_t>* dims = nullptr) const;
   std::vector<Vec3> read_vec3(const std::string& dataset) const;
   std::string read_attr_string(const std::string& object, const std::string& name) const;
+  std::string read_string(const std::string& dataset) const;  // as written by write_string
   double read_attr_double(const std::string& object, const std::string& name) const;
   bool has_attr(const std::string& object, const std::string& name) const;
 

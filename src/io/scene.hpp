@@ -115,6 +115,7 @@ struct OutputParams {
   long blocks = 8;
   bool progress = true;
   long trajectory_every = 500;
+  double progress_interval = 10.0;
   template <class V>
   void visit(V& v) {
     v.integer("every", every, "1", "sample observables every this many steps", Range{1, 1e9});
@@ -129,6 +130,9 @@ struct OutputParams {
              Range{0.0, 0.45, false, false});
     v.integer("blocks", blocks, "1", "blocks for the standard error of eta_r", Range{2, 1000});
     v.boolean("progress", progress, "print progress (rate, ETA) to stderr");
+    v.number("progress_interval", progress_interval, "s",
+             "seconds between progress lines when stderr is not a terminal",
+             Range{0.0, 1e6, true, false});
   }
 };
 

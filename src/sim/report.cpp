@@ -252,6 +252,11 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
        ",\"momentum_residual\":" + json_number(res.momentum_residual) +
        ",\"max_sweeps_used\":" + std::to_string(res.max_sweeps_used) +
        ",\"max_substeps_used\":" + std::to_string(res.max_substeps_used) + ",\n";
+  const RunWarnings& w = res.warnings;
+  j += "\"warnings\":{\"unconverged_sweep_steps\":" + std::to_string(w.unconverged_sweeps) +
+       ",\"substeps_capped_steps\":" + std::to_string(w.substeps_capped) +
+       ",\"substeps_redone\":" + std::to_string(w.substeps_redone) +
+       ",\"samples_gap_below_h_min\":" + std::to_string(w.gap_below_floor) + "},\n";
   j += "\"wall_seconds\":" + json_number(res.wall_seconds) + ",\n";
   j += "\"scene\":" + describe_json(sim) + "\n}\n";
   write_file((fs::path(dir) / "summary.json").string(), j);

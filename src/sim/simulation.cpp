@@ -91,34 +91,43 @@ StepStats Simulation::step() {
 RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  RunResult res;
+  const long k_start = rs_.k;  // > 0 when continuing from a checkpoint
   const std::size_t nc = ff_.effects.size();
-  for (const auto& e : ff_.effects) res.components.emplace_back(e->type());
   const long every = scene_.output.every;
   const Lubrication* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
-  const Vec3 p0 = total_momentum(spheres_);
-  Vec3 wall_impulse = Vec3::Zero();
-  double wall_impulse_abs = 0.0;
-  std::vector<double> sig_acc(nc, 0.0);
-  std::vector<Mat3> stress_acc(nc, Mat3::Zero());
-  double sweeps_acc = 0.0, subs_acc = 0.0;
-  long acc_n = 0, stress_n = 0;
-  auto last_print = t0;
-  std::size_t gap_pairs_seen = 0;  // lubricated pairs at the previous sample
-  res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
-  // velocity profile bins of ~1 a over the channel, accumulated at the samples after the transient
-  VelocityProfile& prof = res.profile;
   const double lz = geo_.box.length.z();
+  // velocity profile bins of ~1 a over the channel, accumulated at the samples after the transient
   const std::size_t nbins =
       geo_.walls.enabled ? static_cast<std::size_t>(std::max(1.0, std::round(lz))) : 0;
-  std::vector<double> vx_sum(nbins, 0.0);
-  prof.count.assign(nbins, 0);
-  prof.bulk_margin = scene_.output.bulk_margin;
-  long fits = 0;
-  if (observer) observer->on_start(*this);
-  for (long k = 1; k <= derived_.steps; ++k) {
+  if (!rs_.started) {
+    rs_.started = true;
+    for (const auto& e : ff_.effects) rs_.res.components.emplace_back(e->type());
+    rs_.p0 = total_momentum(spheres_);
+    rs_.sig_acc.assign(nc, 0.0);
+    rs_.stress_acc.assign(nc, Mat3::Zero());
+    rs_.res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+    rs_.vx_sum.assign(nbins, 0.0);
+    rs_.res.profile.count.assign(nbins, 0);
+    rs_.res.profile.bulk_margin = scene_.output.bulk_margin;
+    if (observer) observer->on_start(*this);
+  }
+  // the accumulators live in rs_ so that a checkpoint holds them and a restart continues them
+  RunResult& res = rs_.res;
+  const Vec3& p0 = rs_.p0;
+  Vec3& wall_impulse = rs_.wall_impulse;
+  double& wall_impulse_abs = rs_.wall_impulse_abs;
+  std::vector<double>& sig_acc = rs_.sig_acc;
+  std::vector<Mat3>& stress_acc = rs_.stress_acc;
+  double &sweeps_acc = rs_.sweeps_acc, &subs_acc = rs_.subs_acc;
+  long &acc_n = rs_.acc_n, &stress_n = rs_.stress_n;
+  std::size_t& gap_pairs_seen = rs_.gap_pairs_seen;  // lubricated pairs at the previous sample
+  VelocityProfile& prof = res.profile;
+  std::vector<double>& vx_sum = rs_.vx_sum;
+  long& fits = rs_.fits;
+  auto last_print = t0;
+  bool interrupted = false;
+  for (long k = rs_.k + 1; k <= derived_.steps; ++k) {
     const StepStats st = step();
-    if (observer) observer->on_step(*this, k);
     res.max_sweeps_used = std::max(res.max_sweeps_used, st.sweeps);
     res.max_substeps_used = std::max(res.max_substeps_used, st.substeps);
     for (std::size_t c = 0; c < nc; ++c) {
@@ -151,6 +160,7 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
           geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
       s.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
       res.min_gap = std::min(res.min_gap, s.min_gap);
+      if (lub && s.min_gap < lub->params().h_min) ++res.warnings.gap_below_floor;
       s.sweeps = sweeps_acc / static_cast<double>(acc_n);
       s.substeps = subs_acc / static_cast<double>(acc_n);
       s.kinetic = kinetic_energy(spheres_);
@@ -186,35 +196,72 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
                                 static_cast<std::size_t>(k / every), budget, res.gap_samples);
       }
     }
+    if (st.sweep_error > scene_.integrator.sweep_tol) ++res.warnings.unconverged_sweeps;
+    if (st.substeps_capped) ++res.warnings.substeps_capped;
+    if (st.rejected > 0) res.warnings.substeps_redone += st.rejected;
     const auto now = clock::now();
+    // on a terminal one line updated in place twice a second, otherwise a plain line at the
+    // interval (files, CI)
+    const double interval = progress_tty_ ? 0.5 : scene_.output.progress_interval;
     if (progress &&
-        (std::chrono::duration<double>(now - last_print).count() > 2.0 || k == derived_.steps)) {
+        (std::chrono::duration<double>(now - last_print).count() > interval || k == derived_.steps)) {
       last_print = now;
       const double el = std::chrono::duration<double>(now - t0).count();
-      const double rate = static_cast<double>(k) / el;
+      const double rate = static_cast<double>(k - k_start) / el;
       const Sample* last = res.series.empty() ? nullptr : &res.series.back();
-      *progress << fmt::format(
+      const std::string line = fmt::format(
           "  step {:>8}/{} strain {:.3f}  {:.0f} steps/s ({:.3g} sphere-steps/s)  ETA {:.0f} s  "
-          "eta_r(now) {:.3f}  min gap {:.2e}\n",
+          "eta_r(now) {:.3f}  min gap {:.2e}",
           k, derived_.steps, derived_.gdot * time_, rate, rate * static_cast<double>(derived_.n),
           static_cast<double>(derived_.steps - k) / rate,
           last && last->gdot_eff > 0
               ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
               : std::nan(""),
           last ? last->min_gap : std::nan(""));
+      if (progress_tty_) {
+        *progress << "\r" << line << "\x1b[K" << (k == derived_.steps ? "\n" : "");
+      } else {
+        *progress << line << "\n";
+      }
       progress->flush();
     }
+    rs_.k = k;
+    if (observer) observer->on_step(*this, k);  // the run state is complete for step k here
+    if (k < derived_.steps && ((stop_flag_ && *stop_flag_) || (stop_at_ > 0 && k >= stop_at_))) {
+      interrupted = true;
+      if (progress && progress_tty_) *progress << "\n";
+      break;
+    }
   }
+  // the results below are computed on a copy, so that the run state can still be continued
+  RunResult out = res;
+  out.interrupted = interrupted;
+  out.steps_done = rs_.k;
+  if (observer) observer->on_end(*this);
+  finish_result(out, t0, stress_n, nbins);
+  return out;
+}
+
+void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_point t0,
+                               long stress_n, std::size_t nbins) const {
+  using clock = std::chrono::steady_clock;
+  const std::size_t nc = ff_.effects.size();
+  const double lz = geo_.box.length.z();
+  VelocityProfile& prof = res.profile;
+  const Vec3& p0 = rs_.p0;
+  const Vec3& wall_impulse = rs_.wall_impulse;
+  const double wall_impulse_abs = rs_.wall_impulse_abs;
+  const std::vector<Mat3>& stress_acc = rs_.stress_acc;
+  const long fits = rs_.fits;
   for (std::size_t b = 0; b < nbins; ++b) {
     prof.z.push_back((static_cast<double>(b) + 0.5) * lz / static_cast<double>(nbins));
-    prof.vx_mean.push_back(prof.count[b] ? vx_sum[b] / static_cast<double>(prof.count[b])
+    prof.vx_mean.push_back(prof.count[b] ? rs_.vx_sum[b] / static_cast<double>(prof.count[b])
                                          : std::nan(""));
   }
   if (fits > 0) {
     prof.fit_intercept /= static_cast<double>(fits);
     prof.fit_slope /= static_cast<double>(fits);
   }
-  if (observer) observer->on_end(*this);
   res.steps = derived_.steps;
   res.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   const Vec3 dp = total_momentum(spheres_) - p0 + wall_impulse;
@@ -261,7 +308,6 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
     res.eta_r = 1.0 + res.sigma_particles / (scene_.solvent.eta0 * res.gdot_eff);
     res.eta_r_err = be.stderr_mean;
   }
-  return res;
 }
 
 }  // namespace sphlub

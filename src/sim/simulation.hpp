@@ -1,6 +1,8 @@
 // A Simulation owns the pieces of one run (geometry, spheres, effects, neighbour list,
 // integrator) and passes each call what it needs.
 #pragma once
+#include <chrono>
+#include <csignal>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -49,6 +51,17 @@ struct VelocityProfile {
   double bulk_margin = 0.0;
 };
 
+// Conditions worth a look, counted over a run and summarised at its end (not printed per step).
+struct RunWarnings {
+  long unconverged_sweeps = 0;  // steps whose sweeps reached max_sweeps above sweep_tol
+  long substeps_capped = 0;     // steps that needed more than max_substeps sub-steps
+  long substeps_redone = 0;     // sub-steps redone because a gap would have closed too far
+  long gap_below_floor = 0;     // samples with a gap below the lubrication floor h_min
+  bool any() const {
+    return unconverged_sweeps || substeps_capped || gap_below_floor;
+  }
+};
+
 struct RunResult {
   std::vector<Sample> series;
   std::vector<std::string> components;
@@ -66,6 +79,26 @@ struct RunResult {
   long max_sweeps_used = 0;
   long max_substeps_used = 0;
   VelocityProfile profile;
+  RunWarnings warnings;
+  bool interrupted = false;  // stopped before the scene's length (signal or stop step)
+  long steps_done = 0;
+};
+
+// Everything Simulation::run accumulates, kept between calls so that a run can be checkpointed
+// and continued (sim/checkpoint.hpp) with bitwise the same result as an uninterrupted one.
+struct RunState {
+  bool started = false;
+  long k = 0;  // steps done
+  Vec3 p0 = Vec3::Zero(), wall_impulse = Vec3::Zero();
+  double wall_impulse_abs = 0.0;
+  std::vector<double> sig_acc;
+  std::vector<Mat3> stress_acc;
+  double sweeps_acc = 0.0, subs_acc = 0.0;
+  long acc_n = 0, stress_n = 0;
+  std::size_t gap_pairs_seen = 0;
+  std::vector<double> vx_sum;
+  long fits = 0;
+  RunResult res;  // series, gap samples, extremes, warnings, profile sums so far
 };
 
 class Simulation;
@@ -75,7 +108,7 @@ class RunObserver {
  public:
   virtual ~RunObserver() = default;
   virtual void on_start(const Simulation& sim) { (void)sim; }
-  // After each step k (1-based).
+  // After each step k (1-based), its sample and bookkeeping done (a checkpoint may be taken).
   virtual void on_step(const Simulation& sim, long k) {
     (void)sim;
     (void)k;
@@ -110,6 +143,23 @@ class Simulation {
   // Runs the scene's length with sampling; progress lines go to `progress` if not null.
   RunResult run(std::ostream* progress, RunObserver* observer = nullptr);
   long step_count() const { return step_count_; }
+  // Stops run() after the step where *flag becomes non-zero (a signal handler's flag) or after
+  // step `at_step` (> 0), leaving the run state ready to checkpoint and continue.
+  void set_stop(const volatile std::sig_atomic_t* flag, long at_step) {
+    stop_flag_ = flag;
+    stop_at_ = at_step;
+  }
+  RunState& run_state() { return rs_; }
+  const RunState& run_state() const { return rs_; }
+  Integrator& integrator() { return integrator_; }
+  const Integrator& integrator() const { return integrator_; }
+  // Restores the clock of a checkpointed run.
+  void set_clock(long steps, double time) {
+    step_count_ = steps;
+    time_ = time;
+  }
+  // Progress to a terminal: one line updated in place (else plain lines at an interval).
+  void set_progress_tty(bool tty) { progress_tty_ = tty; }
 
  private:
   void init();
@@ -122,6 +172,12 @@ class Simulation {
   Derived derived_;
   double time_ = 0.0;
   long step_count_ = 0;
+  bool progress_tty_ = false;
+  RunState rs_;
+  const volatile std::sig_atomic_t* stop_flag_ = nullptr;
+  long stop_at_ = 0;
+  void finish_result(RunResult& res, std::chrono::steady_clock::time_point t0, long stress_n,
+                     std::size_t nbins) const;
 };
 
 }  // namespace sphlub

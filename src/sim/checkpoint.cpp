@@ -1,0 +1,236 @@
+#include "sim/checkpoint.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace sphlub {
+
+namespace {
+
+constexpr const char* kFormat = "sphlub checkpoint 1";
+
+std::vector<double> flat(const std::vector<Mat3>& m) {
+  std::vector<double> out;
+  for (const Mat3& a : m)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out.push_back(a(r, c));
+  return out;
+}
+
+std::vector<Mat3> unflat(const std::vector<double>& v) {
+  std::vector<Mat3> out(v.size() / 9);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out[k](r, c) = v[9 * k + 3 * r + c];
+  return out;
+}
+
+std::vector<double> vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+Vec3 vec3(const std::vector<double>& v) { return Vec3(v.at(0), v.at(1), v.at(2)); }
+
+template <class T, class F>
+std::vector<double> column(const std::vector<T>& rows, F get) {
+  std::vector<double> out;
+  out.reserve(rows.size());
+  for (const T& r : rows) out.push_back(get(r));
+  return out;
+}
+
+void write_spheres(h5::File& f, const Spheres& s) {
+  f.write("/spheres/x", s.x);
+  f.write("/spheres/v", s.v);
+  f.write("/spheres/omega", s.omega);
+  f.write("/spheres/radius", s.radius, {s.size()});
+  f.write("/spheres/mass", s.mass, {s.size()});
+  f.write("/spheres/inertia", s.inertia, {s.size()});
+  std::vector<std::int64_t> img;
+  for (const auto& a : s.image) img.insert(img.end(), {a[0], a[1], a[2]});
+  f.write("/spheres/image", img, {s.image.size(), 3});
+}
+
+Spheres read_spheres(const h5::File& f) {
+  Spheres s;
+  s.x = f.read_vec3("/spheres/x");
+  s.v = f.read_vec3("/spheres/v");
+  s.omega = f.read_vec3("/spheres/omega");
+  s.radius = f.read_double("/spheres/radius");
+  s.mass = f.read_double("/spheres/mass");
+  s.inertia = f.read_double("/spheres/inertia");
+  const std::vector<std::int64_t> img = f.read_int("/spheres/image");
+  s.image.resize(img.size() / 3);
+  for (std::size_t i = 0; i < s.image.size(); ++i)
+    for (int k = 0; k < 3; ++k) s.image[i][k] = static_cast<std::int32_t>(img[3 * i + k]);
+  const std::size_t n = s.x.size();
+  if (s.v.size() != n || s.omega.size() != n || s.radius.size() != n || s.mass.size() != n ||
+      s.inertia.size() != n || s.image.size() != n)
+    throw InputError(f.path(), "/spheres", "sphere arrays differ in length");
+  return s;
+}
+
+void write_series(h5::File& f, const std::vector<Sample>& ss, std::size_t nc) {
+  const std::string g = "/run/series/";
+  f.write(g + "step", column(ss, [](const Sample& s) { return static_cast<double>(s.step); }),
+          {ss.size()});
+  f.write(g + "strain", column(ss, [](const Sample& s) { return s.strain; }), {ss.size()});
+  f.write(g + "time", column(ss, [](const Sample& s) { return s.time; }), {ss.size()});
+  f.write(g + "sigma_particles", column(ss, [](const Sample& s) { return s.sigma_particles; }),
+          {ss.size()});
+  f.write(g + "gdot_eff", column(ss, [](const Sample& s) { return s.gdot_eff; }), {ss.size()});
+  f.write(g + "min_gap", column(ss, [](const Sample& s) { return s.min_gap; }), {ss.size()});
+  f.write(g + "sweeps", column(ss, [](const Sample& s) { return s.sweeps; }), {ss.size()});
+  f.write(g + "substeps", column(ss, [](const Sample& s) { return s.substeps; }), {ss.size()});
+  f.write(g + "kinetic", column(ss, [](const Sample& s) { return s.kinetic; }), {ss.size()});
+  std::vector<double> sig;
+  for (const Sample& s : ss)
+    for (std::size_t c = 0; c < nc; ++c) sig.push_back(c < s.sigma.size() ? s.sigma[c] : 0.0);
+  f.write(g + "sigma", sig, {ss.size(), nc});
+}
+
+std::vector<Sample> read_series(const h5::File& f, std::size_t nc) {
+  const std::string g = "/run/series/";
+  const auto step = f.read_double(g + "step"), strain = f.read_double(g + "strain"),
+             time = f.read_double(g + "time"), sp = f.read_double(g + "sigma_particles"),
+             gd = f.read_double(g + "gdot_eff"), mg = f.read_double(g + "min_gap"),
+             sw = f.read_double(g + "sweeps"), su = f.read_double(g + "substeps"),
+             ke = f.read_double(g + "kinetic"), sig = f.read_double(g + "sigma");
+  std::vector<Sample> out(step.size());
+  for (std::size_t q = 0; q < out.size(); ++q) {
+    Sample& s = out[q];
+    s.step = static_cast<long>(step[q]);
+    s.strain = strain[q];
+    s.time = time[q];
+    s.sigma_particles = sp[q];
+    s.gdot_eff = gd[q];
+    s.min_gap = mg[q];
+    s.sweeps = sw[q];
+    s.substeps = su[q];
+    s.kinetic = ke[q];
+    s.sigma.assign(sig.begin() + static_cast<long>(q * nc),
+                   sig.begin() + static_cast<long>((q + 1) * nc));
+  }
+  return out;
+}
+
+void write_run_state(h5::File& f, const RunState& rs) {
+  const std::string g = "/run";
+  f.make_group(g);
+  f.write_attr(g, "started", rs.started ? 1.0 : 0.0);
+  f.write_attr(g, "k", static_cast<double>(rs.k));
+  f.write_attr(g, "wall_impulse_abs", rs.wall_impulse_abs);
+  f.write_attr(g, "sweeps_acc", rs.sweeps_acc);
+  f.write_attr(g, "subs_acc", rs.subs_acc);
+  f.write_attr(g, "acc_n", static_cast<double>(rs.acc_n));
+  f.write_attr(g, "stress_n", static_cast<double>(rs.stress_n));
+  f.write_attr(g, "gap_pairs_seen", static_cast<double>(rs.gap_pairs_seen));
+  f.write_attr(g, "fits", static_cast<double>(rs.fits));
+  f.write(g + "/p0", vec(rs.p0), {3});
+  f.write(g + "/wall_impulse", vec(rs.wall_impulse), {3});
+  f.write(g + "/sig_acc", rs.sig_acc, {rs.sig_acc.size()});
+  f.write(g + "/stress_acc", flat(rs.stress_acc), {rs.stress_acc.size(), 9});
+  f.write(g + "/vx_sum", rs.vx_sum, {rs.vx_sum.size()});
+  const RunResult& r = rs.res;
+  std::string comps;
+  for (const std::string& c : r.components) comps += c + "\n";
+  f.write_string(g + "/components", comps);
+  f.write_attr(g, "min_gap", r.min_gap);
+  f.write_attr(g, "max_sweeps_used", static_cast<double>(r.max_sweeps_used));
+  f.write_attr(g, "max_substeps_used", static_cast<double>(r.max_substeps_used));
+  f.write_attr(g, "warn_unconverged", static_cast<double>(r.warnings.unconverged_sweeps));
+  f.write_attr(g, "warn_capped", static_cast<double>(r.warnings.substeps_capped));
+  f.write_attr(g, "warn_redone", static_cast<double>(r.warnings.substeps_redone));
+  f.write_attr(g, "warn_gap_floor", static_cast<double>(r.warnings.gap_below_floor));
+  f.write_attr(g, "profile_fit_intercept", r.profile.fit_intercept);
+  f.write_attr(g, "profile_fit_slope", r.profile.fit_slope);
+  f.write_attr(g, "profile_bulk_margin", r.profile.bulk_margin);
+  f.write(g + "/profile_count",
+          std::vector<std::int64_t>(r.profile.count.begin(), r.profile.count.end()),
+          {r.profile.count.size()});
+  write_series(f, r.series, r.components.size());
+  const auto& gs = r.gap_samples;
+  f.write(g + "/gap_s", column(gs, [](const GapSample& x) { return x.s; }), {gs.size()});
+  f.write(g + "/gap_v_n", column(gs, [](const GapSample& x) { return x.v_n; }), {gs.size()});
+  f.write(g + "/gap_gdot_loc", column(gs, [](const GapSample& x) { return x.gdot_loc; }),
+          {gs.size()});
+}
+
+void read_run_state(const h5::File& f, RunState& rs) {
+  const std::string g = "/run";
+  auto a = [&](const char* name) { return f.read_attr_double(g, name); };
+  rs.started = a("started") != 0.0;
+  rs.k = static_cast<long>(a("k"));
+  rs.wall_impulse_abs = a("wall_impulse_abs");
+  rs.sweeps_acc = a("sweeps_acc");
+  rs.subs_acc = a("subs_acc");
+  rs.acc_n = static_cast<long>(a("acc_n"));
+  rs.stress_n = static_cast<long>(a("stress_n"));
+  rs.gap_pairs_seen = static_cast<std::size_t>(a("gap_pairs_seen"));
+  rs.fits = static_cast<long>(a("fits"));
+  rs.p0 = vec3(f.read_double(g + "/p0"));
+  rs.wall_impulse = vec3(f.read_double(g + "/wall_impulse"));
+  rs.sig_acc = f.read_double(g + "/sig_acc");
+  rs.stress_acc = unflat(f.read_double(g + "/stress_acc"));
+  rs.vx_sum = f.read_double(g + "/vx_sum");
+  RunResult& r = rs.res;
+  r = RunResult();
+  std::istringstream comps(f.read_string(g + "/components"));
+  for (std::string line; std::getline(comps, line);)
+    if (!line.empty()) r.components.push_back(line);
+  r.min_gap = a("min_gap");
+  r.max_sweeps_used = static_cast<long>(a("max_sweeps_used"));
+  r.max_substeps_used = static_cast<long>(a("max_substeps_used"));
+  r.warnings.unconverged_sweeps = static_cast<long>(a("warn_unconverged"));
+  r.warnings.substeps_capped = static_cast<long>(a("warn_capped"));
+  r.warnings.substeps_redone = static_cast<long>(a("warn_redone"));
+  r.warnings.gap_below_floor = static_cast<long>(a("warn_gap_floor"));
+  r.profile.fit_intercept = a("profile_fit_intercept");
+  r.profile.fit_slope = a("profile_fit_slope");
+  r.profile.bulk_margin = a("profile_bulk_margin");
+  const auto cnt = f.read_int(g + "/profile_count");
+  r.profile.count.assign(cnt.begin(), cnt.end());
+  r.series = read_series(f, r.components.size());
+  const auto s = f.read_double(g + "/gap_s"), vn = f.read_double(g + "/gap_v_n"),
+             gl = f.read_double(g + "/gap_gdot_loc");
+  for (std::size_t q = 0; q < s.size(); ++q) r.gap_samples.push_back({s[q], vn[q], gl[q]});
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& path, const Simulation& sim) {
+  const std::string tmp = path + ".tmp";
+  {
+    h5::File f(tmp, h5::File::Mode::kTruncate);
+    f.write_attr("/", "format", std::string(kFormat));
+    f.write_attr("/", "sphlub_version", std::string(SPHLUB_VERSION));
+    f.write_string("/scene/text", sim.scene().source_text);
+    f.write_string("/scene/name", sim.scene().name);
+    f.write_string("/scene/directory", sim.scene().directory);
+    f.write_attr("/clock", "steps", static_cast<double>(sim.step_count()));
+    f.write_attr("/clock", "time", sim.time());
+    f.write_attr("/clock", "sweep_count", static_cast<double>(sim.integrator().sweep_count()));
+    write_spheres(f, sim.spheres());
+    write_run_state(f, sim.run_state());
+    f.flush();
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path, "", "cannot rename the checkpoint into place: " + ec.message());
+}
+
+std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
+  const h5::File f(path, h5::File::Mode::kRead);
+  if (!f.has_attr("/", "format") || f.read_attr_string("/", "format") != kFormat)
+    throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
+  Scene sc = parse_scene(f.read_string("/scene/text"), f.read_string("/scene/name"),
+                         f.read_string("/scene/directory"));
+  auto sim = std::make_unique<Simulation>(sc, read_spheres(f));
+  sim->set_clock(static_cast<long>(f.read_attr_double("/clock", "steps")),
+                 f.read_attr_double("/clock", "time"));
+  sim->integrator().set_sweep_count(static_cast<long>(f.read_attr_double("/clock", "sweep_count")));
+  read_run_state(f, sim->run_state());
+  return sim;
+}
+
+}  // namespace sphlub
