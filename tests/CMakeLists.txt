@@ -92,6 +92,11 @@ if(SPHLUB_PVPYTHON AND SPHLUB_XVFB AND SPHLUB_HAVE_H5PY)
   set_tests_properties(clients_paraview PROPERTIES LABELS clients TIMEOUT 300
     FIXTURES_REQUIRED clients_run RESOURCE_LOCK xvfb)
 endif()
+if(SPHLUB_HAVE_H5PY)
+  add_test(NAME clients_signals COMMAND bash ${clients_src}/check_signals.sh $<TARGET_FILE:sphlub>
+                                        ${CMAKE_BINARY_DIR}/clients_signals)
+  set_tests_properties(clients_signals PROPERTIES LABELS clients TIMEOUT 300)
+endif()
 if(SPHLUB_HAVE_MPL)
   add_test(NAME clients_plot COMMAND $<TARGET_FILE:sphlub> plot ${clients_dir})
   set_tests_properties(clients_plot PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run

@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "sim/checkpoint.hpp"
 #include "sim/report.hpp"
 #include "sim/simulation.hpp"
 #include "sim/trajectory.hpp"
@@ -24,29 +26,67 @@ const char* embedded_plot_script();  // generated from scripts/plot_run.py
 
 namespace {
 
-int cmd_run(const std::string& scene_path, const std::string& out_dir,
-            const std::vector<std::string>& sets, bool quiet) {
-  Scene sc = load_scene(scene_path, sets);
-  if (quiet) sc.output.progress = false;
-  Simulation sim(sc);
+// Set by SIGINT/SIGTERM: the run stops after the current step, writes a checkpoint and its
+// outputs, and exits with 128 + the signal number.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+struct RunOptions {
+  std::string scene, out_dir, restart;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  long checkpoint_every = 0, stop_after = 0;
+};
+
+int cmd_run(const RunOptions& o) {
+  std::unique_ptr<Simulation> sim_ptr;
+  if (!o.restart.empty()) {
+    if (!o.scene.empty() || !o.sets.empty())
+      throw InputError(o.restart, "--restart",
+                       "a restart continues the checkpoint's own scene: give no SCENE or --set");
+    sim_ptr = restart_from_checkpoint(o.restart);
+  } else {
+    Scene sc = load_scene(o.scene, o.sets);
+    sim_ptr = std::make_unique<Simulation>(sc);
+  }
+  Simulation& sim = *sim_ptr;
+  const Scene& sc = sim.scene();
+  const bool progress = sc.output.progress && !o.quiet;
   sim.set_progress_tty(::isatty(STDERR_FILENO) != 0);
-  if (!quiet) {
+  const long done = sim.run_state().k;
+  if (!o.quiet) {
     std::cerr << describe_text(sim);
-    std::cerr << fmt::format("running {} steps ({} spheres) -> {}\n", sim.derived().steps,
-                             sim.derived().n, out_dir);
+    std::cerr << (done > 0 ? fmt::format("continuing from step {} of {} ({} spheres) -> {}\n", done,
+                                         sim.derived().steps, sim.derived().n, o.out_dir)
+                           : fmt::format("running {} steps ({} spheres) -> {}\n",
+                                         sim.derived().steps, sim.derived().n, o.out_dir));
   }
   std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw InputError(out_dir, "--out", "cannot create the output folder: " + ec.message());
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) throw InputError(o.out_dir, "--out", "cannot create the output folder: " + ec.message());
   std::unique_ptr<TrajectoryWriter> traj;
-  if (sc.output.trajectory_every > 0) traj = std::make_unique<TrajectoryWriter>(out_dir, sim);
-  RunResult res = sim.run(sc.output.progress ? &std::cerr : nullptr, traj.get());
-  write_run_outputs(out_dir, sim, res);
+  if (sc.output.trajectory_every > 0)
+    traj = std::make_unique<TrajectoryWriter>(
+        o.out_dir, sim, done > 0 ? fmt::format("trajectory_from_step{}", done) : "trajectory");
+  CheckpointWriter ckpt(o.out_dir, o.checkpoint_every);
+  ObserverList observers;
+  observers.add(traj.get());
+  observers.add(&ckpt);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  sim.set_stop(&g_stop_signal, o.stop_after);
+  RunResult res = sim.run(progress ? &std::cerr : nullptr, &observers);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (res.interrupted) write_checkpoint(ckpt.path(), sim);
+  write_run_outputs(o.out_dir, sim, res);
   std::cout << fmt::format(
       "eta_r = {:.4f} +- {:.4f}  (gdot_eff = {:.5g}, nominal {:.5g}; gdot* = {:.4g}; phi = {:.4f}; "
       "N = {}; {} steps in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
-      sim.derived().phi, sim.derived().n, res.steps, res.wall_seconds, res.min_gap,
+      sim.derived().phi, sim.derived().n, res.steps_done, res.wall_seconds, res.min_gap,
       res.momentum_residual);
   const RunWarnings& w = res.warnings;
   if (w.any() || w.substeps_redone > 0) {
@@ -54,12 +94,24 @@ int cmd_run(const std::string& scene_path, const std::string& out_dir,
         "warnings: {} steps with unconverged sweeps (sweep_tol {:g}, max_sweeps {}), {} steps "
         "with the sub-step count capped (max_substeps {}), {} samples with a gap below the "
         "lubrication floor h_min; {} sub-steps redone to resolve closing gaps (normal)\n",
-        w.unconverged_sweeps, sc.integrator.sweep_tol, sc.integrator.max_sweeps,
-        w.substeps_capped, sc.integrator.max_substeps, w.gap_below_floor, w.substeps_redone);
+        w.unconverged_sweeps, sc.integrator.sweep_tol, sc.integrator.max_sweeps, w.substeps_capped,
+        sc.integrator.max_substeps, w.gap_below_floor, w.substeps_redone);
   }
-  std::cout << "outputs: " << out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
+  std::cout << "outputs: " << o.out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
             << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")
-            << (traj ? "trajectory.h5 (H5MD), trajectory.xdmf (ParaView), " : "") << "*.svg\n";
+            << (traj ? std::filesystem::path(traj->h5_path()).filename().string() +
+                           " (H5MD) + .xdmf (ParaView), "
+                     : "")
+            << "*.svg\n";
+  if (res.interrupted) {
+    std::cout << fmt::format(
+        "stopped at step {} of {}{}; checkpoint {}; continue with: sphlub run --restart {} --out "
+        "{}\n",
+        res.steps_done, sim.derived().steps,
+        g_stop_signal ? fmt::format(" by signal {}", static_cast<int>(g_stop_signal)) : "",
+        ckpt.path(), ckpt.path(), o.out_dir);
+    if (g_stop_signal) return 128 + static_cast<int>(g_stop_signal);
+  }
   return 0;
 }
 
@@ -124,13 +176,19 @@ int main(int argc, char** argv) {
 
   std::string scene, out_dir = "sphlub_out", json, csv;
   std::vector<std::string> sets;
+  RunOptions ro;
   auto* run = app.add_subcommand("run", "run a scene (default: the embedded default scene)");
-  run->add_option("scene", scene, "scene TOML file or embedded scene name");
-  run->add_option("--out", out_dir, "output folder")->capture_default_str();
-  run->add_option("--set", sets, "override a scene key: section.key=value (repeatable)");
-  bool quiet = false;
-  run->add_flag("--quiet", quiet, "no progress and no scene description on stderr");
-
+  run->add_option("scene", ro.scene, "scene TOML file or embedded scene name");
+  run->add_option("--out", ro.out_dir, "output folder")->default_val("sphlub_out");
+  run->add_option("--set", ro.sets, "override a scene key: section.key=value (repeatable)");
+  run->add_flag("--quiet", ro.quiet, "no progress and no scene description on stderr");
+  run->add_option("--checkpoint-every", ro.checkpoint_every,
+                  "write OUT/checkpoint.h5 every this many steps (atomically replaced)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--stop-after", ro.stop_after,
+                  "stop after this step with a checkpoint (continue later with --restart)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--restart", ro.restart, "continue the run of a checkpoint file");
   auto* desc = app.add_subcommand("describe", "print the resolved scene");
   desc->add_option("scene", scene, "scene TOML file or embedded scene name");
   desc->add_option("--set", sets, "override a scene key");
@@ -162,7 +220,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    if (*run) return cmd_run(scene, out_dir, sets, quiet);
+    if (*run) return cmd_run(ro);
     if (*desc) return cmd_describe(scene, sets);
     if (*forces) return cmd_forces(scene, json, csv, sets);
     if (*val) return run_validation_cli(cases, quick, json, val->count("--out") ? out_dir : "");

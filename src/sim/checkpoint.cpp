@@ -28,8 +28,12 @@ std::vector<Mat3> unflat(const std::vector<double>& v) {
   return out;
 }
 
-std::vector<double> vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 vec3(const std::vector<double>& v) { return Vec3(v.at(0), v.at(1), v.at(2)); }
+std::vector<double> vec(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Vec3 vec3(const std::vector<double>& v) {
+  return Vec3(v.at(0), v.at(1), v.at(2));
+}
 
 template <class T, class F>
 std::vector<double> column(const std::vector<T>& rows, F get) {

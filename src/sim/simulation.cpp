@@ -203,8 +203,8 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
     // on a terminal one line updated in place twice a second, otherwise a plain line at the
     // interval (files, CI)
     const double interval = progress_tty_ ? 0.5 : scene_.output.progress_interval;
-    if (progress &&
-        (std::chrono::duration<double>(now - last_print).count() > interval || k == derived_.steps)) {
+    if (progress && (std::chrono::duration<double>(now - last_print).count() > interval ||
+                     k == derived_.steps)) {
       last_print = now;
       const double el = std::chrono::duration<double>(now - t0).count();
       const double rate = static_cast<double>(k - k_start) / el;

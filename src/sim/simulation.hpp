@@ -57,9 +57,7 @@ struct RunWarnings {
   long substeps_capped = 0;     // steps that needed more than max_substeps sub-steps
   long substeps_redone = 0;     // sub-steps redone because a gap would have closed too far
   long gap_below_floor = 0;     // samples with a gap below the lubrication floor h_min
-  bool any() const {
-    return unconverged_sweeps || substeps_capped || gap_below_floor;
-  }
+  bool any() const { return unconverged_sweeps || substeps_capped || gap_below_floor; }
 };
 
 struct RunResult {

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "observables/rheometry.hpp"
+#include "sim/checkpoint.hpp"
 #include "sim/report.hpp"
 
 namespace sphlub {
@@ -11,9 +12,10 @@ namespace {
 constexpr double kFlushSeconds = 5.0;
 }
 
-TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Simulation& sim)
-    : h5_((std::filesystem::path(dir) / "trajectory.h5").string()),
-      xdmf_((std::filesystem::path(dir) / "trajectory.xdmf").string()),
+TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Simulation& sim,
+                                   const std::string& stem)
+    : h5_((std::filesystem::path(dir) / (stem + ".h5")).string()),
+      xdmf_((std::filesystem::path(dir) / (stem + ".xdmf")).string()),
       every_(sim.scene().output.trajectory_every) {
   w_ = std::make_unique<H5mdWriter>(h5_, sim.geometry().box, sim.spheres(), sim.scene().source_text,
                                     describe_text(sim));
@@ -78,6 +80,13 @@ void TrajectoryWriter::on_sample(const Simulation& sim, const Sample& s) {
 void TrajectoryWriter::on_end(const Simulation& sim) {
   frame(sim);
   w_->flush();
+}
+
+CheckpointWriter::CheckpointWriter(const std::string& dir, long every)
+    : path_((std::filesystem::path(dir) / "checkpoint.h5").string()), every_(every) {}
+
+void CheckpointWriter::on_step(const Simulation& sim, long k) {
+  if (every_ > 0 && k % every_ == 0) write_checkpoint(path_, sim);
 }
 
 }  // namespace sphlub
