@@ -55,6 +55,7 @@ void expect_same_spheres(const Spheres& a, const Spheres& b) {
     ASSERT_EQ(a.v[i], b.v[i]) << i;
     ASSERT_EQ(a.omega[i], b.omega[i]) << i;
     ASSERT_EQ(a.image[i], b.image[i]) << i;
+    ASSERT_EQ(a.orientation[i], b.orientation[i]) << i;
   }
 }
 

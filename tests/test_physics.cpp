@@ -3,6 +3,7 @@
 // never add energy, the implicit impulse tends to the explicit force for small steps.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <random>
 
@@ -10,6 +11,7 @@
 #include "effects/lubrication.hpp"
 #include "effects/repulsion.hpp"
 #include "effects/rheology.hpp"
+#include "integrators/integrator.hpp"
 #include "observables/rheometry.hpp"
 #include "reference/pair_implicit_oracle.hpp"
 
@@ -243,4 +245,22 @@ TEST(Repulsion, ForceIsMinusEnergyDerivativeAndFiniteAtContact) {
   rep.compute(geo, s, {{0, 1}, {0, 2}, {1, 2}}, fc);
   for (const Vec3& f : fc.force) EXPECT_TRUE(f.allFinite());
   EXPECT_LT((fc.force[0] + fc.force[1] + fc.force[2]).norm(), 1e-9 * fc.force[1].norm());
+}
+
+// Orientation update: n steps about a fixed axis give the rotation by the total angle, as a unit
+// quaternion (cos(theta/2), sin(theta/2) axis); a rotated vector matches Rodrigues' formula.
+TEST(Orientation, FixedAxisRotationAccumulatesTheAngle) {
+  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+  const double w = 3.7, h = 1e-3;
+  std::array<double, 4> q{1.0, 0.0, 0.0, 0.0};
+  const int n = 2000;
+  for (int k = 0; k < n; ++k) rotate_orientation(q, w * axis, h);
+  const double theta = w * h * n;
+  EXPECT_NEAR(q[0], std::cos(0.5 * theta), 1e-12);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(q[c + 1], std::sin(0.5 * theta) * axis[c], 1e-12);
+  const Eigen::Quaterniond qe(q[0], q[1], q[2], q[3]);
+  const Vec3 v(0.3, 0.1, -0.9);
+  const Vec3 rod = v * std::cos(theta) + axis.cross(v) * std::sin(theta) +
+                   axis * axis.dot(v) * (1.0 - std::cos(theta));
+  EXPECT_LT((qe * v - rod).norm(), 1e-12);
 }

@@ -21,6 +21,9 @@ struct Spheres {
   std::vector<double> inertia;  // moment of inertia (2/5) m a^2 for a solid sphere
   // periodic image counters: the unwrapped centre is x + image * L (per periodic direction)
   std::vector<std::array<std::int32_t, 3>> image;
+  // orientation as a unit quaternion (w, x, y, z), advanced with omega in the drift; the
+  // spheres' physics does not depend on it, it is there for visualisation and analysis
+  std::vector<std::array<double, 4>> orientation;
 
   std::size_t size() const { return x.size(); }
 
@@ -32,6 +35,7 @@ struct Spheres {
     mass.resize(n, 1.0);
     inertia.resize(n, 0.4);
     image.resize(n, {0, 0, 0});
+    orientation.resize(n, {1.0, 0.0, 0.0, 0.0});
   }
 
   // Appends a sphere at rest-free state; mass and inertia from a density (units eta0^2/F0).
@@ -46,6 +50,7 @@ struct Spheres {
     mass.push_back(m);
     inertia.push_back(0.4 * m * r * r);
     image.push_back({0, 0, 0});
+    orientation.push_back({1.0, 0.0, 0.0, 0.0});
   }
 
   double max_radius() const {

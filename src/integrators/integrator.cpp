@@ -33,8 +33,27 @@ void add_scaled(ForceComponent& a, const ForceComponent& b, double w) {
   a.virial += w * b.virial;
 }
 
-// x += h v, wrapped into the box, counting periodic images when the spheres carry them.
+}  // namespace
+
+void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h) {
+  const double w = omega.norm();
+  if (w == 0.0) return;
+  const double half = 0.5 * h * w, c = std::cos(half), sn = std::sin(half) / w;
+  const double a = c, b = sn * omega.x(), d = sn * omega.y(), e = sn * omega.z();
+  const std::array<double, 4> p = q;
+  q = {a * p[0] - b * p[1] - d * p[2] - e * p[3], a * p[1] + b * p[0] + d * p[3] - e * p[2],
+       a * p[2] - b * p[3] + d * p[0] + e * p[1], a * p[3] + b * p[2] - d * p[1] + e * p[0]};
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& x : q) x /= norm;
+}
+
+namespace {
+
+// x += h v, wrapped into the box, counting periodic images when the spheres carry them; the
+// orientations (if carried) turn with omega.
 void drift(const Geometry& geo, Spheres& s, double h) {
+  if (s.orientation.size() == s.size())
+    for (std::size_t i = 0; i < s.size(); ++i) rotate_orientation(s.orientation[i], s.omega[i], h);
   if (s.image.size() == s.size()) {
     for (std::size_t i = 0; i < s.size(); ++i)
       s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i], s.image[i]);

@@ -16,6 +16,7 @@
 // beyond the lubrication's explicit limit 2 m_r / a_sq(h_min).
 // Time in eta0 a^2 / F0.
 #pragma once
+#include <array>
 #include <string>
 
 #include "boundary/geometry.hpp"
@@ -63,6 +64,10 @@ struct StepStats {
   // conserves the pair's momentum.
   double implicit_energy_gain = -1.0;
 };
+
+// q <- exp(h omega / 2) q (quaternion product, w first): the exact rotation by the angle
+// h |omega| about omega (fixed over h), renormalised.
+void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h);
 
 class Integrator {
  public:

@@ -75,6 +75,16 @@ void H5mdWriter::write_spheres(long step, double time, const Spheres& s) {
   vec3("position", s.x, "a");
   vec3("velocity", s.v, "a F0/(eta0 a^2)");
   vec3("angular_velocity", s.omega, "F0/(eta0 a^2)");
+  series(p + "orientation", false, {n_, 4}, "1");
+  stamp(p + "orientation", step, time);
+  std::vector<double> quat;
+  quat.reserve(4 * n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    const std::array<double, 4> q =
+        i < s.orientation.size() ? s.orientation[i] : std::array<double, 4>{1.0, 0.0, 0.0, 0.0};
+    quat.insert(quat.end(), q.begin(), q.end());
+  }
+  f_.append(p + "orientation/value", quat);
   series(p + "image", true, {n_, 3}, "");
   stamp(p + "image", step, time);
   std::vector<std::int64_t> img;

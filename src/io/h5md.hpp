@@ -7,6 +7,7 @@
 //                              series in matrix form, as MDAnalysis reads box/edges/value)
 //   /particles/spheres/{position, velocity, angular_velocity, image}/{step [F], time [F],
 //                              value [F x N x 3]}   (image: int64, periodic directions counted)
+//   /particles/spheres/orientation/{step, time, value [F x N x 4]}  unit quaternion (w, x, y, z)
 //   /particles/spheres/species [N] (0), radius [N]           (time independent)
 //   /observables/NAME/{step, time, value [F x ...]}          (scalars, vectors, 3x3 tensors)
 //   /parameters/scene (the resolved scene TOML), /parameters/describe (sphlub describe),

@@ -53,6 +53,9 @@ void write_spheres(h5::File& f, const Spheres& s) {
   std::vector<std::int64_t> img;
   for (const auto& a : s.image) img.insert(img.end(), {a[0], a[1], a[2]});
   f.write("/spheres/image", img, {s.image.size(), 3});
+  std::vector<double> q;
+  for (const auto& a : s.orientation) q.insert(q.end(), a.begin(), a.end());
+  f.write("/spheres/orientation", q, {s.orientation.size(), 4});
 }
 
 Spheres read_spheres(const h5::File& f) {
@@ -67,7 +70,12 @@ Spheres read_spheres(const h5::File& f) {
   s.image.resize(img.size() / 3);
   for (std::size_t i = 0; i < s.image.size(); ++i)
     for (int k = 0; k < 3; ++k) s.image[i][k] = static_cast<std::int32_t>(img[3 * i + k]);
+  const std::vector<double> q = f.read_double("/spheres/orientation");
+  s.orientation.resize(q.size() / 4);
+  for (std::size_t i = 0; i < s.orientation.size(); ++i)
+    for (int k = 0; k < 4; ++k) s.orientation[i][k] = q[4 * i + k];
   const std::size_t n = s.x.size();
+  if (s.orientation.size() != n) throw InputError(f.path(), "/spheres", "orientation length");
   if (s.v.size() != n || s.omega.size() != n || s.radius.size() != n || s.mass.size() != n ||
       s.inertia.size() != n || s.image.size() != n)
     throw InputError(f.path(), "/spheres", "sphere arrays differ in length");

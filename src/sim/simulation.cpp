@@ -35,6 +35,8 @@ Simulation::Simulation(const Scene& scene, Spheres spheres)
 void Simulation::init() {
   ff_.effects = scene_.effects;
   if (spheres_.image.size() != spheres_.size()) spheres_.image.assign(spheres_.size(), {0, 0, 0});
+  if (spheres_.orientation.size() != spheres_.size())
+    spheres_.orientation.assign(spheres_.size(), {1.0, 0.0, 0.0, 0.0});
   const std::string& file = scene_.name;
   // periodic lengths must hold the minimum image of the interaction range
   for (int k = 0; k < 3; ++k) {

@@ -49,6 +49,9 @@ def main(run_dir):
         check(g["value"].shape == (n_frames, n, 3), f"{name} shape {g['value'].shape}")
         check(np.array_equal(g["step"][:], pos["step"][:]), f"{name} steps differ from position's")
     check(sp["image"]["value"].dtype.kind == "i", "image is not integer")
+    q = series(sp, "orientation")["value"]
+    check(q.shape == (n_frames, n, 4), f"orientation shape {q.shape}")
+    check(np.allclose(np.linalg.norm(q[:], axis=2), 1.0, atol=1e-12), "orientations not unit")
     check(sp["species"].shape == (n,) and sp["radius"].shape == (n,), "species/radius shape")
     check(pos["value"].attrs["reduced_unit"] == "a", "position unit")
     check(pos["time"].attrs["reduced_unit"] == "eta0 a^2/F0", "time unit")
