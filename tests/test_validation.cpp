@@ -27,4 +27,4 @@ INSTANTIATE_TEST_SUITE_P(Cases, ValidationQuick,
                          ::testing::Values("two_sphere_resistance", "squeeze_approach",
                                            "sphere_wall_approach", "head_on_stability",
                                            "dense_shear_stability", "momentum_conservation",
-                                           "thinning_limits", "ld_viscosity_phi"));
+                                           "thinning_limits", "ld_viscosity_phi", "sph_kernel"));

@@ -29,6 +29,8 @@ const std::vector<ValidationCase>& validation_cases() {
        &case_thinning_limits},
       {"ld_viscosity_phi", "Newtonian eta_r(phi) vs Krieger-Dougherty and Zarraga et al.",
        &case_ld_viscosity_phi},
+      {"sph_kernel", "SPH kernels: normalisation, gradient, compact support, continuity",
+       &case_sph_kernel},
   };
   return cases;
 }

@@ -1,0 +1,105 @@
+// Validation cases of the SPH building blocks (physics.md 2).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "kernels/kernels.hpp"
+#include "validation/cases.hpp"
+
+namespace sphlub {
+
+namespace {
+
+// Composite Simpson of 4 pi r^2 W(r) over [0, support], split at the kernel's breakpoints q = 1,
+// 2 (the pieces are polynomials in r, so Simpson converges as its step^4 on each).
+template <class K>
+double norm_by_quadrature(const K& k, int per_piece) {
+  std::vector<double> breaks;
+  for (double q = 0.0; q <= K::kSupportInH + 1e-12; q += 1.0) breaks.push_back(q * k.h());
+  double total = 0.0;
+  for (std::size_t p = 0; p + 1 < breaks.size(); ++p) {
+    const double a = breaks[p], b = breaks[p + 1], dr = (b - a) / per_piece;
+    auto g = [&](double r) { return 4.0 * kPi * r * r * k.w(r); };
+    double s = g(a) + g(b);
+    for (int i = 1; i < per_piece; ++i) s += (i % 2 ? 4.0 : 2.0) * g(a + i * dr);
+    total += s * dr / 3.0;
+  }
+  return total;
+}
+
+template <class K>
+std::vector<CaseResult> check_kernel(const std::string& name, double h, bool quick) {
+  const K k(h);
+  const std::string kn(K::kName);
+  std::vector<CaseResult> rows;
+  const int per_piece = quick ? 2000 : 20000;
+  rows.push_back(check_abs(name,
+                           fmt::format("{}: integral of W (Simpson, {} per unit q)", kn, per_piece),
+                           norm_by_quadrature(k, per_piece), 1.0, 1e-6,
+                           fmt::format("h = {:g}; support {:g} h", h, K::kSupportInH)));
+  // dW/dr against central differences (step 1e-5 h: truncation ~1e-10 relative) on a grid
+  const double eps = 1e-5 * h;
+  double dmax = 0.0, gmax = 0.0, fmax = 0.0;
+  const int n = quick ? 200 : 2000;
+  for (int i = 1; i < n; ++i) {
+    const double r = K::kSupportInH * h * i / n;
+    const double fd = (k.w(r + eps) - k.w(r - eps)) / (2.0 * eps);
+    dmax = std::max(dmax, std::abs(fd - k.dw(r)));
+    gmax = std::max(gmax, std::abs(k.dw(r)));
+    fmax = std::max(fmax, std::abs(k.f(r) + k.dw(r) / r) / std::max(k.f(r), 1e-300));
+  }
+  rows.push_back(check_abs(name, fmt::format("{}: max |dW/dr - FD| / max |dW/dr|", kn), dmax / gmax,
+                           0.0, 1e-6, fmt::format("{} radii, step {:g}", n, eps)));
+  rows.push_back(check_abs(name, fmt::format("{}: F = -W'/r consistency", kn), fmax, 0.0, 1e-12,
+                           "relative, over the same radii"));
+  // F(0) is the r -> 0 limit of -W'/r: against -W'(r)/r at r = 1e-7 h, where F differs from
+  // F(0) by O(q) (Wendland: 1.5 q = 1.5e-7) and the cancellation in the quintic's W' costs
+  // ~1e-8: tolerance 1e-6
+  const double f0 = k.f(0.0), f_small = -k.dw(1e-7 * h) / (1e-7 * h);
+  rows.push_back(check_abs(name, fmt::format("{}: F(0) = lim -W'/r", kn),
+                           std::abs(f0 - f_small) / f0, 0.0, 1e-6, "against r = 1e-7 h"));
+  // compact support, and continuity of W and W' at the support and the inner breakpoints
+  const double rs = k.support();
+  bool support_ok = k.w(rs) == 0.0 && k.dw(rs) == 0.0 && k.w(1.5 * rs) == 0.0 && k.f(rs) == 0.0 &&
+                    k.w(rs * (1.0 - 1e-9)) >= 0.0;
+  double jump = 0.0;
+  for (double q = 1.0; q <= K::kSupportInH; q += 1.0) {
+    const double r = q * h, d = 1e-9 * h;
+    jump = std::max({jump, std::abs(k.w(r - d) - k.w(r + d)) / k.w(0.0),
+                     std::abs(k.dw(r - d) - k.dw(r + d)) / gmax});
+  }
+  rows.push_back(check_true(name, fmt::format("{}: W = 0 from r = {:g} h on", kn, K::kSupportInH),
+                            support_ok, "W, W', F vanish at and beyond the support"));
+  rows.push_back(check_abs(name, fmt::format("{}: W, W' continuous at the breakpoints", kn), jump,
+                           0.0, 1e-7, "jump across q = 1, 2, 3 (+-1e-9 h), relative"));
+  // W >= 0 and decreasing
+  bool mono = true;
+  for (int i = 1; i < n; ++i) {
+    const double r0 = rs * (i - 1) / n, r1 = rs * i / n;
+    mono = mono && k.w(r1) <= k.w(r0) && k.w(r1) >= 0.0;
+  }
+  rows.push_back(check_true(name, fmt::format("{}: W >= 0, non-increasing", kn), mono, ""));
+  return rows;
+}
+
+}  // namespace
+
+std::vector<CaseResult> case_sph_kernel(bool quick, const std::string&) {
+  const std::string name = "sph_kernel";
+  std::vector<CaseResult> rows;
+  for (double h : {1.0, 0.3}) {
+    for (auto& r : check_kernel<QuinticSpline>(name, h, quick)) rows.push_back(r);
+    for (auto& r : check_kernel<WendlandC2>(name, h, quick)) rows.push_back(r);
+  }
+  // the often-quoted quintic constant 3/(359 pi h^3) against the exact 1/(120 pi h^3)
+  rows.push_back(report(name, "quintic: 3/(359 pi) vs exact 1/(120 pi) (ratio)",
+                        (3.0 / 359.0) / (1.0 / 120.0), 1.0,
+                        "physics.md 2.1: the textbook constant is 0.28 % off; not used"));
+  return rows;
+}
+
+}  // namespace sphlub
