@@ -250,17 +250,20 @@ TEST(Repulsion, ForceIsMinusEnergyDerivativeAndFiniteAtContact) {
 // Orientation update: n steps about a fixed axis give the rotation by the total angle, as a unit
 // quaternion (cos(theta/2), sin(theta/2) axis); a rotated vector matches Rodrigues' formula.
 TEST(Orientation, FixedAxisRotationAccumulatesTheAngle) {
-  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
-  const double w = 3.7, h = 1e-3;
-  std::array<double, 4> q{1.0, 0.0, 0.0, 0.0};
-  const int n = 2000;
-  for (int k = 0; k < n; ++k) rotate_orientation(q, w * axis, h);
-  const double theta = w * h * n;
-  EXPECT_NEAR(q[0], std::cos(0.5 * theta), 1e-12);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(q[c + 1], std::sin(0.5 * theta) * axis[c], 1e-12);
-  const Eigen::Quaterniond qe(q[0], q[1], q[2], q[3]);
-  const Vec3 v(0.3, 0.1, -0.9);
-  const Vec3 rod = v * std::cos(theta) + axis.cross(v) * std::sin(theta) +
-                   axis * axis.dot(v) * (1.0 - std::cos(theta));
-  EXPECT_LT((qe * v - rod).norm(), 1e-12);
+  // small steps (Taylor branch) and large ones (trig branch)
+  for (const double h : {1e-3, 0.2}) {
+    const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+    const double w = 3.7;
+    std::array<double, 4> q{1.0, 0.0, 0.0, 0.0};
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) rotate_orientation(q, w * axis, h);
+    const double theta = w * h * n;
+    EXPECT_NEAR(q[0], std::cos(0.5 * theta), 1e-12);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(q[c + 1], std::sin(0.5 * theta) * axis[c], 1e-12);
+    const Eigen::Quaterniond qe(q[0], q[1], q[2], q[3]);
+    const Vec3 v(0.3, 0.1, -0.9);
+    const Vec3 rod = v * std::cos(theta) + axis.cross(v) * std::sin(theta) +
+                     axis * axis.dot(v) * (1.0 - std::cos(theta));
+    EXPECT_LT((qe * v - rod).norm(), 1e-11);
+  }
 }

@@ -36,15 +36,30 @@ void add_scaled(ForceComponent& a, const ForceComponent& b, double w) {
 }  // namespace
 
 void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h) {
-  const double w = omega.norm();
-  if (w == 0.0) return;
-  const double half = 0.5 * h * w, c = std::cos(half), sn = std::sin(half) / w;
-  const double a = c, b = sn * omega.x(), d = sn * omega.y(), e = sn * omega.z();
+  // rotation quaternion (cos t, sin t omega/|omega|), t = h |omega| / 2, written with
+  // c = cos t and s = sin(t)/|omega|; for the small angles of a time step both come from their
+  // Taylor series in t^2 (no sqrt, no trig: this runs for every sphere in every drift), exact to
+  // rounding for t < 1e-3 (the next terms are ~t^8/8! < 1e-28)
+  const double w2 = omega.squaredNorm();
+  if (w2 == 0.0) return;
+  const double t2 = 0.25 * h * h * w2;
+  double c, sn;
+  if (t2 < 1e-6) {
+    c = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+    sn = 0.5 * h * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)));
+  } else {
+    const double w = std::sqrt(w2), t = 0.5 * h * w;
+    c = std::cos(t);
+    sn = std::sin(t) / w;
+  }
+  const double b = sn * omega.x(), d = sn * omega.y(), e = sn * omega.z();
   const std::array<double, 4> p = q;
-  q = {a * p[0] - b * p[1] - d * p[2] - e * p[3], a * p[1] + b * p[0] + d * p[3] - e * p[2],
-       a * p[2] - b * p[3] + d * p[0] + e * p[1], a * p[3] + b * p[2] - d * p[1] + e * p[0]};
-  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (double& x : q) x /= norm;
+  q = {c * p[0] - b * p[1] - d * p[2] - e * p[3], c * p[1] + b * p[0] + d * p[3] - e * p[2],
+       c * p[2] - b * p[3] + d * p[0] + e * p[1], c * p[3] + b * p[2] - d * p[1] + e * p[0]};
+  // keep |q| = 1 against accumulated rounding: one Newton step of 1/sqrt(|q|^2) about 1
+  const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  const double k = 0.5 * (3.0 - n2);
+  for (double& x : q) x *= k;
 }
 
 namespace {
