@@ -62,6 +62,9 @@ class File {
 
  private:
   [[noreturn]] void fail(const std::string& object, const std::string& what) const;
+  // type: an HDF5 native type id (hid_t, kept out of this header)
+  void write_scalar_attr(const std::string& object, const std::string& name, std::int64_t type,
+                         const void* value);
   std::string path_;
   std::int64_t id_ = -1;
 };
