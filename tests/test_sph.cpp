@@ -8,6 +8,7 @@
 #include "kernels/kernels.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "reference/sph_brute_force.hpp"
+#include "sph/fluid.hpp"
 #include "sph/sph_pressure.hpp"
 
 using namespace sphlub;
@@ -87,4 +88,42 @@ TEST(Sph, PerfectLatticeIsUniformAndForceFree) {
   std::vector<Vec3> f(d.size(), Vec3::Zero());
   sph_pressure_forces(l.box, l.x, nl.pairs(), k, d, p, f);
   for (const Vec3& fi : f) EXPECT_LT(fi.norm(), 1e-10);
+}
+
+// The fluid's fused pressure + viscous pass equals the oracle's separate sums (divided by m,
+// plus the body force), for both kernels, with random velocities.
+TEST(Sph, FluidAccelerationsMatchBruteForce) {
+  const double dx = 0.25, rc = 4 * dx;
+  auto run = [&](const auto& k) {
+    const Lattice l = lattice(9, dx, 0.2, 5);
+    FluidState s;
+    s.x = l.x;
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < s.x.size(); ++i) s.v.emplace_back(u(rng), u(rng), u(rng));
+    FluidParams fp;
+    fp.mass = dx * dx * dx;
+    fp.eta = 0.3;
+    fp.zeta = 0.05;
+    fp.eos.c = 3.0;
+    fp.eos.p_background = 0.5;
+    fp.body_force = Vec3(0.1, 0.0, -0.2);
+    SphFluid fluid(fp, k, l.box, dx);
+    std::vector<Vec3> acc;
+    fluid.accelerations(s, acc);
+    const std::vector<double> d = brute_number_density(l.box, l.x, k);
+    std::vector<double> p(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i) p[i] = fp.eos.pressure(fp.mass * d[i]);
+    const auto fp_ref = brute_pressure_forces(l.box, l.x, k, d, p);
+    const auto fv_ref = brute_viscous_forces(l.box, l.x, s.v, k, d, fp.eta, fp.zeta);
+    double dev = 0.0, amax = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const Vec3 ref = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.body_force;
+      dev = std::max(dev, (acc[i] - ref).norm());
+      amax = std::max(amax, ref.norm());
+    }
+    EXPECT_LT(dev, 1e-11 * amax);
+  };
+  run(QuinticSpline(rc / 3.0));
+  run(WendlandC2(rc / 2.0));
 }

@@ -27,4 +27,5 @@ INSTANTIATE_TEST_SUITE_P(Cases, ValidationQuick,
                          ::testing::Values("two_sphere_resistance", "squeeze_approach",
                                            "sphere_wall_approach", "head_on_stability",
                                            "dense_shear_stability", "momentum_conservation",
-                                           "thinning_limits", "ld_viscosity_phi", "sph_kernel"));
+                                           "thinning_limits", "ld_viscosity_phi", "sph_kernel",
+                                           "sph_taylor_green"));

@@ -6,8 +6,12 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
 #include "core/constants.hpp"
+
 #include "kernels/kernels.hpp"
+#include "observables/statistics.hpp"
+#include "sph/fluid.hpp"
 #include "validation/cases.hpp"
 
 namespace sphlub {
@@ -86,7 +90,98 @@ std::vector<CaseResult> check_kernel(const std::string& name, double h, bool qui
   return rows;
 }
 
+// Decaying Taylor-Green vortex, u = U (sin kx cos ky, -cos kx sin ky, 0), k = 2 pi / L, in a
+// periodic box L x L x L_z (L_z = 10 dx, thin in z), Re = U L / nu = 10, Mach U/c = 0.1; the
+// kinetic energy decays as exp(-4 nu k^2 t) (Taylor & Green, Proc. R. Soc. A 158, 499 (1937)).
+// Returns the measured decay rate over the analytic one, from a line fit of ln E over
+// [0.1, 1] t_end, t_end = 0.25 / (nu k^2 ... ) chosen so that E drops by ~e^-4.
+struct TaylorGreenRun {
+  double rate_ratio = 0.0;
+  double seconds = 0.0;
+  long particles = 0, steps = 0;
+};
+
+template <class K>
+TaylorGreenRun taylor_green(int n, double rc_over_dx, double h_over_rc) {
+  const double L = 1.0, U = 1.0, Re = 10.0, rho0 = 1.0, c = 10.0 * U;
+  const double nu = U * L / Re, k = 2.0 * kPi / L, dx = L / n;
+  const int nz = 10;
+  Box box;
+  box.length = Vec3(L, L, nz * dx);
+  FluidState s;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < nz; ++l) {
+        const Vec3 x((i + 0.5) * dx, (j + 0.5) * dx, (l + 0.5) * dx);
+        s.x.push_back(x);
+        s.v.push_back(U * Vec3(std::sin(k * x.x()) * std::cos(k * x.y()),
+                               -std::cos(k * x.x()) * std::sin(k * x.y()), 0.0));
+      }
+  const K kernel(h_over_rc * rc_over_dx * dx);
+  FluidParams fp;
+  fp.mass = rho0 * dx * dx * dx;
+  fp.eta = nu * rho0;
+  fp.eos.c = c;
+  // the lattice's own number density is the reference, so the fluid starts at p = p_b; the
+  // background keeps p > 0 against the vortex's pressure dip -rho U^2 / 2
+  fp.eos.rho_ref = fp.mass * [&] {
+    std::vector<double> d;
+    VerletList nl(kernel.support(), 0.3 * dx);
+    nl.update(box, s.x, true);
+    sph_number_density(box, s.x, nl.pairs(), kernel, d);
+    return d[0];
+  }();
+  fp.eos.p_background = rho0 * U * U;
+  SphFluid<K> fluid(fp, kernel, box, dx);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Vec3> acc;
+  fluid.accelerations(s, acc);
+  const double t_end = 1.0 / (nu * k * k);  // E falls by e^-4
+  const double dt = fluid.stable_dt(c, rho0, acc);
+  const long steps = static_cast<long>(std::ceil(t_end / dt));
+  std::vector<double> ts, lnE;
+  for (long q = 0; q <= steps; ++q) {
+    if (q > 0) fluid.step(s, acc, t_end / steps);
+    const double t = q * t_end / steps;
+    double e = 0.0;
+    for (const Vec3& v : s.v) e += 0.5 * fp.mass * v.squaredNorm();
+    if (t >= 0.1 * t_end) {
+      ts.push_back(t);
+      lnE.push_back(std::log(e));
+    }
+  }
+  TaylorGreenRun r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.rate_ratio = -fit_line(ts, lnE).slope / (4.0 * nu * k * k);
+  r.particles = static_cast<long>(s.x.size());
+  r.steps = steps;
+  return r;
+}
+
 }  // namespace
+
+std::vector<CaseResult> case_sph_taylor_green(bool quick, const std::string&) {
+  const std::string name = "sph_taylor_green";
+  std::vector<CaseResult> rows;
+  const std::vector<int> res = quick ? std::vector<int>{24} : std::vector<int>{24, 48, 96};
+  std::vector<double> errs;
+  for (int n : res) {
+    const TaylorGreenRun r = taylor_green<QuinticSpline>(n, 4.0, 1.0 / 3.0);
+    errs.push_back(std::abs(r.rate_ratio - 1.0));
+    CaseResult row =
+        check_abs(name, fmt::format("decay rate / analytic, L/dx = {} (quintic, r_c = 4 dx)", n),
+                  r.rate_ratio, 1.0, 0.03,
+                  fmt::format("Re 10, Mach 0.1; {} particles, {} steps, {:.1f} s", r.particles,
+                              r.steps, r.seconds));
+    row.wall_seconds = r.seconds;
+    rows.push_back(row);
+  }
+  for (std::size_t q = 1; q < errs.size(); ++q)
+    rows.push_back(report(name, fmt::format("observed order L/dx {} -> {}", res[q - 1], res[q]),
+                          std::log(errs[q - 1] / errs[q]) / std::log(2.0), 2.0,
+                          "log2 of the error ratio at halved dx"));
+  return rows;
+}
 
 std::vector<CaseResult> case_sph_kernel(bool quick, const std::string&) {
   const std::string name = "sph_kernel";

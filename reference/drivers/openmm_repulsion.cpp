@@ -13,11 +13,32 @@
 //    - pair counts: a force with energy step(rc - r) and cut-off rc has energy = the number of
 //      pairs with centre distance r < rc.
 // 3. One HDF5 file in the layout of reference/ref_data.hpp.
+// 4. SPH pressure forces (physics.md 2.1-2.3), a second file: fluid particles on a simple cubic
+//    lattice (n_side^3 sites at (i + 1/2) dx, spacing dx = 0.25, fully periodic cube of side
+//    n_side dx), every coordinate jittered uniformly by +-0.1 dx. For each kernel (quintic
+//    spline, h = r_c/3; Wendland C2, h = r_c/2; r_c = 4 dx) OpenMM's CustomGBForce evaluates
+//      rho_i = sum_{j != i} m W(r_ij) + m W(0)   (ParticlePair computed value + self term),
+//      E = sum_i m u(rho_i),  u(rho) = c^2 (ln rho + rho_ref/rho) - p_b/rho,
+//    so that u'(rho) = p(rho)/rho^2 with the linear EOS p = c^2 (rho - rho_ref) + p_b, and
+//    OpenMM's force -dE/dx_i = -sum_j m^2 (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij is the
+//    symmetric SPH pressure force (Espanol & Revenga, Phys. Rev. E 67, 026705 (2003)). The
+//    kernels are OpenMM expressions in r with step() pieces, cut off (CutoffPeriodic) exactly at
+//    their support r_c <= L/2. The per-particle densities are read from OpenMM too: a probe force
+//    (same computed values, energy sel_i rho_i with a one-hot per-particle sel) is evaluated once
+//    per particle. The driver checks them, and OpenMM's energy, against its own O(N^2) sums over
+//    minimum images (its own kernel formulas, not sphlub's), and stops if they differ > 1e-13.
+//    m = rho_ref dx^3, rho_ref = 1, c = 2, p_b = 0.1 c^2. Stored: openmm_sph_pressure.h5
+//    (n_side 12, N = 1728, L = 3 = 3 r_c); live: openmm_live_sph.h5 (n_side 8, N = 512,
+//    L = 2 = 2 r_c). Layout (besides /provenance and /config, radius dx/2, v = omega = 0):
+//      /sph               attributes n_side, dx, jitter (in dx), m, rho_ref, c, p_b, eos
+//      /sph/KERNEL        (quintic, wendland_c2) attributes kernel, h, r_c, w0 (= W(0)),
+//                         density_source; force [n x 3] (OpenMM), density [n] (rho_i, OpenMM),
+//                         density_direct [n] (the driver's O(N^2) sum), energy [1] (OpenMM)
 //
 // OpenMM's units are read as sphlub's: nm = a, kJ/mol = F0 a (the custom forces have no
 // unit conversion inside). The thermostat temperature is set so that kT = 1 in those units.
 //
-// Usage: sphlub_ref_openmm [--live] [--seed N|random] [--n N] --out-dir DIR
+// Usage: sphlub_ref_openmm [--live] [--seed N|random] [--n N] [--only dense|sph] --out-dir DIR
 #include <OpenMM.h>
 
 #include <algorithm>
@@ -56,16 +77,22 @@ struct Options {
   bool live = false;
   std::int64_t seed = 20261216;
   int n = 0;  // 0: the default of the mode (500 stored, 200 live)
+  bool dense = true;  // write the dense-packing file (repulsion, pair counts)
+  bool sph = true;    // write the SPH pressure file
   std::string out_dir;
   std::string command;
 };
 
 const char* const kUsage =
-    "usage: sphlub_ref_openmm [--live] [--seed N|random] [--n N] --out-dir DIR\n"
-    "  --live          small quick set (N = 200), file openmm_live.h5\n"
+    "usage: sphlub_ref_openmm [--live] [--seed N|random] [--n N] [--only dense|sph] --out-dir "
+    "DIR\n"
+    "  --live          small quick set (N = 200 spheres, 8^3 SPH particles), files\n"
+    "                  openmm_live.h5 and openmm_live_sph.h5\n"
     "  --seed N        non-negative integer below 2^53, or 'random' (default 20261216)\n"
     "  --n N           number of spheres (50 .. 5000; default 500, live 200)\n"
-    "  --out-dir DIR   directory for the HDF5 file (created if missing)\n";
+    "  --only WHAT     write only the dense packing file (dense) or only the SPH pressure file\n"
+    "                  (sph); default both\n"
+    "  --out-dir DIR   directory for the HDF5 files (created if missing)\n";
 
 [[noreturn]] void bad_args(const std::string& msg) {
   std::cerr << "sphlub_ref_openmm: " << msg << "\n" << kUsage;
@@ -114,6 +141,11 @@ Options parse_args(int argc, char** argv) {
       o.seed = v == "random" ? random_seed() : parse_int(a, v, 0, kMaxSeed);
     } else if (a == "--n") {
       o.n = static_cast<int>(parse_int(a, value(), 50, 5001));
+    } else if (a == "--only") {
+      const std::string v = value();
+      if (v != "dense" && v != "sph") bad_args("--only expects 'dense' or 'sph', got '" + v + "'");
+      o.dense = v == "dense";
+      o.sph = v == "sph";
     } else if (a == "--out-dir") {
       o.out_dir = value();
     } else if (a == "--help" || a == "-h") {
