@@ -10,6 +10,9 @@
 //                      sorted), dist [m]
 //   /repulsion/NAME    attributes tau_inv, s_min, cutoff_gap (a), f0; force [n x 3], energy [1]
 //   /pair_counts       cutoff [k] (centre distance, a), count [k]
+//   /sph               SPH pressure cross-check: attributes dx, jitter, m, rho_ref, c, p_b, eos;
+//   /sph/KERNEL        attributes kernel, h, r_c, w0; force [n x 3], density [n] (OpenMM),
+//                      density_direct [n] (the driver's own N^2 sum), energy [1]
 #pragma once
 #include <cstdint>
 #include <string>

@@ -94,7 +94,7 @@ std::vector<CaseResult> check_kernel(const std::string& name, double h, bool qui
 // periodic box L x L x L_z (L_z = 10 dx, thin in z), Re = U L / nu = 10, Mach U/c = 0.1; the
 // kinetic energy decays as exp(-4 nu k^2 t) (Taylor & Green, Proc. R. Soc. A 158, 499 (1937)).
 // Returns the measured decay rate over the analytic one, from a line fit of ln E over
-// [0.1, 1] t_end, t_end = 0.25 / (nu k^2 ... ) chosen so that E drops by ~e^-4.
+// [0.1, 1] t_end, t_end = 1 / (nu k^2), over which E drops by e^-4.
 struct TaylorGreenRun {
   double rate_ratio = 0.0;
   double seconds = 0.0;
@@ -122,8 +122,7 @@ TaylorGreenRun taylor_green(int n, double rc_over_dx, double h_over_rc) {
   fp.mass = rho0 * dx * dx * dx;
   fp.eta = nu * rho0;
   fp.eos.c = c;
-  // the lattice's own number density is the reference, so the fluid starts at p = p_b; the
-  // background keeps p > 0 against the vortex's pressure dip -rho U^2 / 2
+  // the lattice's own number density is the reference, so the fluid starts at p = p_b
   fp.eos.rho_ref = fp.mass * [&] {
     std::vector<double> d;
     VerletList nl(kernel.support(), 0.3 * dx);
@@ -131,7 +130,12 @@ TaylorGreenRun taylor_green(int n, double rc_over_dx, double h_over_rc) {
     sph_number_density(box, s.x, nl.pairs(), kernel, d);
     return d[0];
   }();
-  fp.eos.p_background = rho0 * U * U;
+  // A small background pressure: with the symmetric pressure gradient a background p_b adds a
+  // dissipation through the particle disorder the vortex creates (measured decay-rate excess at
+  // L/dx = 24: +16 % at p_b = 10 rho U^2, +1.8 % at 1, +1.0 % at 0.6, -0.1 % at 0.01), so p_b is
+  // kept at 0.01 rho U^2; the vortex's pressure dip -rho U^2/2 then makes p < 0 in its cores,
+  // which over this short decay (E falls by e^-4) shows no tensile instability.
+  fp.eos.p_background = 0.01 * rho0 * U * U;
   SphFluid<K> fluid(fp, kernel, box, dx);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Vec3> acc;

@@ -23,10 +23,12 @@
 //    OpenMM's force -dE/dx_i = -sum_j m^2 (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij is the
 //    symmetric SPH pressure force (Espanol & Revenga, Phys. Rev. E 67, 026705 (2003)). The
 //    kernels are OpenMM expressions in r with step() pieces, cut off (CutoffPeriodic) exactly at
-//    their support r_c <= L/2. The per-particle densities are read from OpenMM too: a probe force
-//    (same computed values, energy sel_i rho_i with a one-hot per-particle sel) is evaluated once
-//    per particle. The driver checks them, and OpenMM's energy, against its own O(N^2) sums over
-//    minimum images (its own kernel formulas, not sphlub's), and stops if they differ > 1e-13.
+//    their support r_c <= L/2. The per-particle densities are read from OpenMM too: a probe
+//    force with the same computed values and energy sum_i rho_i sum_k delta(slot_i - k) s_k
+//    gives rho_i as the energy parameter derivative dE/ds_k for the particle in slot k (64
+//    particles per evaluation). The driver checks them, and OpenMM's energy, against its own
+//    O(N^2) sums over minimum images (its own kernel formulas, not sphlub's), and stops if they
+//    differ by more than 1e-13 relative.
 //    m = rho_ref dx^3, rho_ref = 1, c = 2, p_b = 0.1 c^2. Stored: openmm_sph_pressure.h5
 //    (n_side 12, N = 1728, L = 3 = 3 r_c); live: openmm_live_sph.h5 (n_side 8, N = 512,
 //    L = 2 = 2 r_c). Layout (besides /provenance and /config, radius dx/2, v = omega = 0):
@@ -48,6 +50,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <random>
 #include <sstream>
@@ -76,7 +79,7 @@ constexpr std::int64_t kMaxSeed = std::int64_t{1} << 53;  // stored exactly as a
 struct Options {
   bool live = false;
   std::int64_t seed = 20261216;
-  int n = 0;  // 0: the default of the mode (500 stored, 200 live)
+  int n = 0;          // 0: the default of the mode (500 stored, 200 live)
   bool dense = true;  // write the dense-packing file (repulsion, pair counts)
   bool sph = true;    // write the SPH pressure file
   std::string out_dir;
@@ -480,11 +483,350 @@ void print_summary(const Box& box, const std::vector<Vec3>& x, const GapStats& g
   std::printf("  smallest |r - rc| over the count cut-offs: %.3e a\n", count_margin(box, x, res));
 }
 
-int run(const Options& o) {
+// ---------------------------------------------------------------------------------------------
+// SPH pressure forces
+
+struct SphSetup {
+  int n_side = 12;        // lattice sites per direction
+  double dx = 0.25;       // lattice spacing
+  double jitter = 0.1;    // half-width of the uniform jitter of each coordinate, in dx
+  double rc_in_dx = 4.0;  // kernel support r_c / dx (sphlub's default resolution)
+  double rho_ref = 1.0;
+  double c = 2.0;
+  double pb_in_c2 = 0.1;  // background pressure p_b / c^2
+
+  int n() const { return n_side * n_side * n_side; }
+  double box_length() const { return n_side * dx; }
+  double rc() const { return rc_in_dx * dx; }
+  double mass() const { return rho_ref * dx * dx * dx; }
+  double p_b() const { return pb_in_c2 * c * c; }
+  double pressure(double rho) const { return c * c * (rho - rho_ref) + p_b(); }
+  // Specific energy with u'(rho) = p(rho)/rho^2.
+  double u(double rho) const { return c * c * (std::log(rho) + rho_ref / rho) - p_b() / rho; }
+};
+
+SphSetup sph_setup_for(const Options& o) {
+  SphSetup s;
+  if (o.live) s.n_side = 8;  // L = 2 = 2 r_c: the smallest box the minimum image allows
+  return s;
+}
+
+// A kernel as this driver writes it, from the papers (physics.md 2.1), independent of sphlub's
+// src/kernels: a closed form for the driver's direct sums and the same as an OpenMM expression
+// in q = r/h with the normalisation KC (a global parameter).
+struct SphKernel {
+  enum class Kind { kQuintic, kWendlandC2 };
+  Kind kind = Kind::kQuintic;
+  std::string name;
+  double h = 0.0;
+  double support = 0.0;
+  double norm = 0.0;  // C: W = C w(q)
+  std::string expr;   // OpenMM expression for W, in q and KC
+
+  double w(double r) const {
+    const double q = r / h;
+    if (!(q < support / h)) return 0.0;
+    if (kind == Kind::kQuintic) {
+      const auto p5 = [](double t) { return t > 0.0 ? t * t * t * t * t : 0.0; };
+      return norm * (p5(3.0 - q) - 6.0 * p5(2.0 - q) + 15.0 * p5(1.0 - q));
+    }
+    const double t = 1.0 - 0.5 * q;
+    return norm * t * t * t * t * (1.0 + 2.0 * q);
+  }
+};
+
+SphKernel make_kernel(SphKernel::Kind kind, double rc) {
+  SphKernel k;
+  k.kind = kind;
+  k.support = rc;
+  if (kind == SphKernel::Kind::kQuintic) {
+    // Morris, Fox & Zhu, J. Comput. Phys. 136, 214 (1997); exact 3D normalisation 1/(120 pi h^3).
+    k.name = "quintic";
+    k.h = rc / 3.0;
+    k.norm = 1.0 / (120.0 * kPi * k.h * k.h * k.h);
+    k.expr = "KC*(step(3-q)*(3-q)^5 - 6*step(2-q)*(2-q)^5 + 15*step(1-q)*(1-q)^5)";
+  } else {
+    // Wendland, Adv. Comput. Math. 4, 389 (1995): 21/(16 pi h^3) (1 - q/2)^4 (1 + 2q), q < 2.
+    k.name = "wendland_c2";
+    k.h = rc / 2.0;
+    k.norm = 21.0 / (16.0 * kPi * k.h * k.h * k.h);
+    k.expr = "KC*step(2-q)*(1-q/2)^4*(1+2*q)";
+  }
+  return k;
+}
+
+// Simple cubic lattice, sites (i + 1/2) dx, each coordinate jittered by U(-jitter dx, jitter dx).
+std::vector<Vec3> jittered_lattice(const SphSetup& s, std::int64_t seed, Box& box) {
+  const double L = s.box_length();
+  box.length = Vec3(L, L, L);
+  box.periodic = {true, true, true};
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  std::uniform_real_distribution<double> u(-s.jitter * s.dx, s.jitter * s.dx);
+  std::vector<Vec3> x;
+  x.reserve(static_cast<std::size_t>(s.n()));
+  for (int ix = 0; ix < s.n_side; ++ix) {
+    for (int iy = 0; iy < s.n_side; ++iy) {
+      for (int iz = 0; iz < s.n_side; ++iz) {
+        const int idx[3] = {ix, iy, iz};
+        Vec3 p;
+        for (int k = 0; k < 3; ++k)
+          p[k] = (idx[k] + 0.5) * s.dx + u(rng);  // draws in x, y, z order
+        x.push_back(box.wrap(p));
+      }
+    }
+  }
+  return x;
+}
+
+// Densities per probe evaluation (see sph_force).
+constexpr int kProbeSlots = 64;
+
+std::string probe_param(const std::string& tag, int slot) {
+  std::string name = "sel";
+  name += std::to_string(slot);
+  return name + "_" + tag;
+}
+
+// The SPH CustomGBForce: computed values rhop (pairs, r < r_c) and rho = rhop + m W(0); energy
+// sum_i m u(rho_i). With `probe` the energy is instead sum_i rho_i sum_k delta(slot_i - k) s_k
+// over kProbeSlots global parameters s_k, with a per-particle parameter slot: its derivative
+// dE/ds_k is rho_i of the one particle in slot k (a batch of particles per evaluation, read as
+// energy parameter derivatives; particles not in the batch get slot = -1). `tag` keeps the
+// global parameter names unique per force.
+OpenMM::CustomGBForce* sph_force(const SphSetup& s, const SphKernel& k, const std::string& tag,
+                                 bool probe, int n) {
+  const std::string kc = "kc_" + tag, h = "h_" + tag, m = "m_" + tag, c2 = "c2_" + tag,
+                    rr = "rhoref_" + tag, pb = "pb_" + tag;
+  auto* f = new OpenMM::CustomGBForce();
+  f->addGlobalParameter(kc, k.norm);
+  f->addGlobalParameter(h, k.h);
+  f->addGlobalParameter(m, s.mass());
+  const std::string w = replace_all(k.expr, "KC", kc);
+  f->addComputedValue("rhop", m + "*" + w + "; q = r/" + h, OpenMM::CustomGBForce::ParticlePair);
+  // The self term through the same expression at r = 0.
+  f->addComputedValue("rho", "rhop + " + m + "*" + w + "; q = 0",
+                      OpenMM::CustomGBForce::SingleParticle);
+  if (probe) {
+    f->addPerParticleParameter("slot");
+    std::string sum;
+    for (int q = 0; q < kProbeSlots; ++q) {
+      const std::string name = probe_param(tag, q);
+      f->addGlobalParameter(name, 1.0);
+      f->addEnergyParameterDerivative(name);
+      if (q > 0) sum += " + ";
+      sum += "delta(slot - " + std::to_string(q) + ")*" + name;
+    }
+    f->addEnergyTerm("rho*(" + sum + ")", OpenMM::CustomGBForce::SingleParticle);
+  } else {
+    f->addGlobalParameter(c2, s.c * s.c);
+    f->addGlobalParameter(rr, s.rho_ref);
+    f->addGlobalParameter(pb, s.p_b());
+    f->addEnergyTerm(m + "*(" + c2 + "*(log(rho) + " + rr + "/rho) - " + pb + "/rho)",
+                     OpenMM::CustomGBForce::SingleParticle);
+  }
+  f->setNonbondedMethod(OpenMM::CustomGBForce::CutoffPeriodic);
+  f->setCutoffDistance(k.support);  // = the kernel support: no pair beyond it, none inside lost
+  for (int i = 0; i < n; ++i)
+    f->addParticle(probe ? std::vector<double>{-1.0} : std::vector<double>{});
+  return f;
+}
+
+struct SphCase {
+  SphKernel kernel;
+  double energy = 0.0;                 // OpenMM
+  std::vector<Vec3> force;             // OpenMM
+  std::vector<double> density;         // rho_i, OpenMM (probe force)
+  std::vector<double> density_direct;  // rho_i, the driver's O(N^2) sum
+  double energy_direct = 0.0;          // sum_i m u(rho_i) from density_direct
+  double density_dev = 0.0;            // max_i |rho_i - rho_direct_i| / rho_direct_i
+  double energy_dev = 0.0;             // |E - E_direct| / |E_direct|
+  double seconds = 0.0;
+};
+
+// Plain O(N^2) sums over minimum images with the driver's kernel.
+void direct_density(const SphSetup& s, const Box& box, const std::vector<Vec3>& x, SphCase& c) {
+  const double m = s.mass();
+  c.density_direct.assign(x.size(), m * c.kernel.w(0.0));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double r = box.min_image(x[i] - x[j]).norm();
+      if (r >= c.kernel.support) continue;
+      const double w = m * c.kernel.w(r);
+      c.density_direct[i] += w;
+      c.density_direct[j] += w;
+    }
+  }
+  c.energy_direct = 0.0;
+  for (double rho : c.density_direct) c.energy_direct += m * s.u(rho);
+}
+
+SphCase evaluate_sph(const SphSetup& s, const SphKernel& k, const Box& box,
+                     const std::vector<Vec3>& x) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double L = box.length.x();
+  // OpenMM's CutoffPeriodic needs r_c <= L/2 (one image per pair inside the support).
+  if (!(2.0 * k.support <= L)) throw std::runtime_error("SPH: box smaller than 2 r_c");
+  SphCase c;
+  c.kernel = k;
+  const int n = static_cast<int>(x.size());
+  OpenMM::System sys;
+  for (int i = 0; i < n; ++i) sys.addParticle(1.0);
+  sys.setDefaultPeriodicBoxVectors(OpenMM::Vec3(L, 0, 0), OpenMM::Vec3(0, L, 0),
+                                   OpenMM::Vec3(0, 0, L));
+  OpenMM::CustomGBForce* main = sph_force(s, k, group_tag(0), false, n);
+  main->setForceGroup(0);
+  sys.addForce(main);  // the System owns both; the pointers stay valid while sys lives
+  OpenMM::CustomGBForce* probe = sph_force(s, k, group_tag(1), true, n);
+  probe->setForceGroup(1);
+  sys.addForce(probe);
+  OpenMM::VerletIntegrator integ(1e-3);  // never stepped
+  OpenMM::Context ctx(sys, integ, reference_platform());
+  std::vector<OpenMM::Vec3> pos;
+  for (const Vec3& r : x) pos.emplace_back(r.x(), r.y(), r.z());
+  ctx.setPositions(pos);
+  {
+    const OpenMM::State st = ctx.getState(OpenMM::State::Energy | OpenMM::State::Forces, false, 1);
+    c.energy = st.getPotentialEnergy();
+    for (const auto& f : st.getForces()) c.force.emplace_back(f[0], f[1], f[2]);
+  }
+  // rho_i from the probe, kProbeSlots particles per evaluation.
+  c.density.resize(x.size());
+  const std::string tag = group_tag(1);
+  for (int first = 0; first < n; first += kProbeSlots) {
+    const int last = std::min(n, first + kProbeSlots);
+    for (int i = std::max(0, first - kProbeSlots); i < last; ++i)
+      probe->setParticleParameters(i, {i < first ? -1.0 : static_cast<double>(i - first)});
+    probe->updateParametersInContext(ctx);
+    const OpenMM::State st = ctx.getState(OpenMM::State::ParameterDerivatives, false, 2);
+    const std::map<std::string, double>& d = st.getEnergyParameterDerivatives();
+    for (int i = first; i < last; ++i) c.density[i] = d.at(probe_param(tag, i - first));
+  }
+  direct_density(s, box, x, c);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    c.density_dev =
+        std::max(c.density_dev, std::abs(c.density[i] - c.density_direct[i]) / c.density_direct[i]);
+  }
+  c.energy_dev = std::abs(c.energy - c.energy_direct) / std::abs(c.energy_direct);
+  // Both are double-precision sums of the same closed forms: anything beyond round-off means
+  // OpenMM does not evaluate what this driver thinks it does.
+  if (!(c.density_dev <= 1e-13) || !(c.energy_dev <= 1e-13)) {
+    std::ostringstream os;
+    os << "SPH " << k.name << ": OpenMM and the direct sums disagree (density " << c.density_dev
+       << ", energy " << c.energy_dev << ")";
+    throw std::runtime_error(os.str());
+  }
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return c;
+}
+
+void write_sph(h5::File& f, const SphSetup& s, const std::vector<SphCase>& cases) {
+  f.make_group("/sph");
+  f.write_attr_int("/sph", "n_side", s.n_side);
+  f.write_attr("/sph", "dx", s.dx);
+  f.write_attr("/sph", "jitter", s.jitter);
+  f.write_attr("/sph", "m", s.mass());
+  f.write_attr("/sph", "rho_ref", s.rho_ref);
+  f.write_attr("/sph", "c", s.c);
+  f.write_attr("/sph", "p_b", s.p_b());
+  f.write_attr("/sph", "eos", std::string("linear"));
+  f.write_attr("/sph", "eos_formula", std::string("p = c^2 (rho - rho_ref) + p_b"));
+  f.write_attr("/sph", "energy_formula",
+               std::string("E = sum_i m u(rho_i), u = c^2 (ln rho + rho_ref/rho) - p_b/rho"));
+  for (const SphCase& c : cases) {
+    const std::string g = "/sph/" + c.kernel.name;
+    f.write(g + "/force", c.force);
+    f.write(g + "/density", c.density, {c.density.size()});
+    f.write(g + "/density_direct", c.density_direct, {c.density_direct.size()});
+    f.write(g + "/energy", std::vector<double>{c.energy}, {1});
+    f.write_attr(g, "kernel", c.kernel.name);
+    f.write_attr(g, "h", c.kernel.h);
+    f.write_attr(g, "r_c", c.kernel.support);
+    f.write_attr(g, "w0", c.kernel.w(0.0));
+    f.write_attr(g, "density_source",
+                 std::string("density: OpenMM (a probe CustomGBForce with the same computed "
+                             "values and energy sum_i rho_i sum_k delta(slot_i - k) s_k; rho_i = "
+                             "dE/ds_k, an energy parameter derivative, for the particle in slot "
+                             "k, 64 particles per evaluation); density_direct: the driver's "
+                             "O(N^2) minimum-image sum with its own kernel formula"));
+  }
+}
+
+std::string sph_notes(const SphSetup& s, const std::vector<SphCase>& cases) {
+  std::ostringstream os;  // 6 digits: the exact values are the attributes of /sph
+  os << "SPH pressure forces on a jittered simple cubic lattice: " << s.n_side << "^3 = " << s.n()
+     << " particles, sites (i + 1/2) dx, dx = " << s.dx << ", periodic cube L = " << s.box_length()
+     << ", each coordinate jittered uniformly by +-" << s.jitter
+     << " dx (std::mt19937_64(seed), uniform_real_distribution, x, y, z per site, sites in "
+        "(ix, iy, iz) order, iz fastest). m = rho_ref dx^3 = "
+     << s.mass() << ", rho_ref = " << s.rho_ref << ", c = " << s.c << ", p_b = " << s.p_b()
+     << ". OpenMM CustomGBForce (Reference platform, CutoffPeriodic, cut-off = kernel support "
+        "r_c = "
+     << s.rc()
+     << "): computed value rhop = sum_j m W(r_ij) (ParticlePair), rho = rhop + m W(0) "
+        "(SingleParticle), energy m [c^2 (ln rho + rho_ref/rho) - p_b/rho] (SingleParticle), so "
+        "that -dE/dx_i = -sum_j m^2 (p_i/rho_i^2 + p_j/rho_j^2) grad_i W_ij with p = c^2 (rho - "
+        "rho_ref) + p_b. Kernels:";
+  for (const SphCase& c : cases) {
+    os << " " << c.kernel.name << " (h = " << c.kernel.h << ", W = " << c.kernel.expr
+       << ", KC = " << c.kernel.norm << "; OpenMM vs direct sum: densities " << c.density_dev
+       << ", energy " << c.energy_dev << " relative);";
+  }
+  os << " v and omega stored as zero, radius dx/2 (only positions matter).";
+  return os.str();
+}
+
+void run_sph(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SphSetup s = sph_setup_for(o);
+  std::printf("SPH pressure: %d^3 = %d particles, dx = %g, L = %g, r_c = %g\n", s.n_side, s.n(),
+              s.dx, s.box_length(), s.rc());
+  Box box;
+  Spheres sp;
+  sp.x = jittered_lattice(s, o.seed, box);
+  const std::size_t n = sp.x.size();
+  sp.v.assign(n, Vec3::Zero());
+  sp.omega.assign(n, Vec3::Zero());
+  sp.radius.assign(n, 0.5 * s.dx);
+  std::vector<SphCase> cases;
+  for (const SphKernel::Kind kind : {SphKernel::Kind::kQuintic, SphKernel::Kind::kWendlandC2}) {
+    cases.push_back(evaluate_sph(s, make_kernel(kind, s.rc()), box, sp.x));
+    const SphCase& c = cases.back();
+    double fmax = 0.0;
+    Vec3 fsum = Vec3::Zero();
+    for (const Vec3& f : c.force) {
+      fmax = std::max(fmax, f.norm());
+      fsum += f;
+    }
+    const auto [lo, hi] = std::minmax_element(c.density.begin(), c.density.end());
+    std::printf(
+        "  %-11s h = %.6f: E = %.17g, max |F| = %.3e, |sum F| = %.3e, rho in [%.6f, %.6f]; "
+        "OpenMM vs direct: density %.2e, energy %.2e (%.1f s)\n",
+        c.kernel.name.c_str(), c.kernel.h, c.energy, fmax, fsum.norm(), *lo, *hi, c.density_dev,
+        c.energy_dev, c.seconds);
+    std::fflush(stdout);
+  }
+  refdata::Provenance prov;
+  prov.code = "OpenMM";
+  prov.code_version = OpenMM::Platform::getOpenMMVersion();
+  prov.command = o.command;
+  prov.seed = o.seed;
+  prov.date = refdata::utc_now();
+  prov.notes = sph_notes(s, cases);
+  const std::string path = o.out_dir + (o.live ? "/openmm_live_sph.h5" : "/openmm_sph_pressure.h5");
+  {
+    h5::File f(path, h5::File::Mode::kTruncate);
+    refdata::write_provenance(f, prov);
+    refdata::write_config(f, box, sp);
+    write_sph(f, s, cases);
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("wrote %s (%.1f s)\n", path.c_str(), secs);
+}
+
+void run_dense(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const Protocol p = protocol_for(o);
-  std::printf("sphlub_ref_openmm: OpenMM %s, seed %lld, N = %d\n",
-              OpenMM::Platform::getOpenMMVersion().c_str(), static_cast<long long>(o.seed), p.n);
+  std::printf("dense packing: N = %d\n", p.n);
   Box box;
   Spheres s;
   s.resize(p.n);  // radius 1, v = omega = 0
@@ -498,7 +840,6 @@ int run(const Options& o) {
   prov.seed = o.seed;
   prov.date = refdata::utc_now();
   prov.notes = notes(p, box, g);
-  std::filesystem::create_directories(o.out_dir);
   const std::string path = o.out_dir + (o.live ? "/openmm_live.h5" : "/openmm_dense_phi055.h5");
   {
     h5::File f(path, h5::File::Mode::kTruncate);
@@ -509,6 +850,14 @@ int run(const Options& o) {
   print_summary(box, s.x, g, res);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("wrote %s (%.1f s)\n", path.c_str(), secs);
+}
+
+int run(const Options& o) {
+  std::printf("sphlub_ref_openmm: OpenMM %s, seed %lld\n",
+              OpenMM::Platform::getOpenMMVersion().c_str(), static_cast<long long>(o.seed));
+  std::filesystem::create_directories(o.out_dir);
+  if (o.dense) run_dense(o);
+  if (o.sph) run_sph(o);
   return 0;
 }
 
