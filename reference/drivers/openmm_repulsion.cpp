@@ -775,6 +775,17 @@ std::string sph_notes(const SphSetup& s, const std::vector<SphCase>& cases) {
   return os.str();
 }
 
+refdata::Provenance openmm_provenance(const Options& o, const std::string& notes) {
+  refdata::Provenance prov;
+  prov.code = "OpenMM";
+  prov.code_version = OpenMM::Platform::getOpenMMVersion();
+  prov.command = o.command;
+  prov.seed = o.seed;
+  prov.date = refdata::utc_now();
+  prov.notes = notes;
+  return prov;
+}
+
 void run_sph(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const SphSetup s = sph_setup_for(o);
@@ -805,13 +816,7 @@ void run_sph(const Options& o) {
         c.energy_dev, c.seconds);
     std::fflush(stdout);
   }
-  refdata::Provenance prov;
-  prov.code = "OpenMM";
-  prov.code_version = OpenMM::Platform::getOpenMMVersion();
-  prov.command = o.command;
-  prov.seed = o.seed;
-  prov.date = refdata::utc_now();
-  prov.notes = sph_notes(s, cases);
+  const refdata::Provenance prov = openmm_provenance(o, sph_notes(s, cases));
   const std::string path = o.out_dir + (o.live ? "/openmm_live_sph.h5" : "/openmm_sph_pressure.h5");
   {
     h5::File f(path, h5::File::Mode::kTruncate);
@@ -833,13 +838,7 @@ void run_dense(const Options& o) {
   s.x = compress(p, o.seed, box);
   const GapStats g = gap_stats(box, s.x);
   const Results res = evaluate(box, s.x);
-  refdata::Provenance prov;
-  prov.code = "OpenMM";
-  prov.code_version = OpenMM::Platform::getOpenMMVersion();
-  prov.command = o.command;
-  prov.seed = o.seed;
-  prov.date = refdata::utc_now();
-  prov.notes = notes(p, box, g);
+  const refdata::Provenance prov = openmm_provenance(o, notes(p, box, g));
   const std::string path = o.out_dir + (o.live ? "/openmm_live.h5" : "/openmm_dense_phi055.h5");
   {
     h5::File f(path, h5::File::Mode::kTruncate);
