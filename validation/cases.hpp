@@ -17,6 +17,7 @@ std::vector<CaseResult> case_thinning_limits(bool quick, const std::string& out_
 std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_sph_kernel(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_sph_taylor_green(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_sph_couette(bool quick, const std::string& out_dir);
 
 // A row: passed = |value - reference| <= tolerance.
 CaseResult check_abs(const std::string& name, const std::string& metric, double value,

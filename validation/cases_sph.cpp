@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <chrono>
+#include <cstdlib>
 #include "core/constants.hpp"
 
 #include "kernels/kernels.hpp"
@@ -162,7 +163,137 @@ TaylorGreenRun taylor_green(int n, double rc_over_dx, double h_over_rc) {
   return r;
 }
 
+// Start-up of plane Couette flow: fluid between walls at z = 0 and L (moving at -V, +V along x),
+// at rest at t = 0, nu = eta / rho. Series solution (separation of variables):
+//   u(z, t) = V (2 z/L - 1) + sum_{n even} 4V/(n pi) sin(n pi z/L) exp(-nu (n pi/L)^2 t).
+double couette_series(double z, double t, double L, double V, double nu) {
+  double u = V * (2.0 * z / L - 1.0);
+  for (int n = 2; n <= 4000; n += 2) {
+    const double decay = std::exp(-nu * (n * kPi / L) * (n * kPi / L) * t);
+    if (decay < 1e-18) break;
+    u += 4.0 * V / (n * kPi) * std::sin(n * kPi * z / L) * decay;
+  }
+  return u;
+}
+
+struct CouetteRun {
+  std::vector<double> times, profile_err;  // max over layers |<v_x> - u| / V at each time
+  double wall_stress_ratio = 0.0, density_dev = 0.0, seconds = 0.0;
+  long particles = 0, steps = 0;
+};
+
+CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_max) {
+  const double L = 1.0, V = 1.0, nu = 1.0, rho0 = 1.0, c = 10.0 * V, dx = L / nz;
+  const int nxy = 10, nw = 4;  // wall layers: 4 dx = r_c thick
+  Box box;
+  box.length = Vec3(nxy * dx, nxy * dx, (nz + 2 * nw) * dx);
+  box.periodic = {true, true, false};
+  FluidParams fp;
+  fp.walls = true;
+  fp.wall_z[0] = nw * dx;
+  fp.wall_z[1] = (nw + nz) * dx;
+  fp.wall_speed = V;
+  fp.beta_max = beta_max;
+  FluidState s;
+  for (int i = 0; i < nxy; ++i)
+    for (int j = 0; j < nxy; ++j)
+      for (int l = 0; l < nz + 2 * nw; ++l) {
+        s.x.emplace_back((i + 0.5) * dx, (j + 0.5) * dx, (l + 0.5) * dx);
+        const int side = l < nw ? 0 : (l >= nw + nz ? 1 : -1);
+        s.wall.push_back(side);
+        s.v.emplace_back(side < 0 ? 0.0 : (side == 0 ? -V : V), 0.0, 0.0);
+      }
+  const QuinticSpline kernel(4.0 * dx / 3.0);
+  fp.mass = rho0 * dx * dx * dx;
+  fp.eta = nu * rho0;
+  fp.eos.c = c;
+  {
+    std::vector<double> d;
+    VerletList nl(kernel.support(), 0.3 * dx);
+    nl.update(box, s.x, true);
+    sph_number_density(box, s.x, nl.pairs(), kernel, d);
+    fp.eos.rho_ref = fp.mass * d[(nw + nz / 2)];  // an interior fluid particle of column 0
+  }
+  fp.eos.p_background = 0.01 * rho0 * V * V;
+  SphFluid<QuinticSpline> fluid(fp, kernel, box, dx);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Vec3> acc;
+  fluid.accelerations(s, acc);
+  const double dt0 = fluid.stable_dt(c, rho0, acc);
+  CouetteRun out;
+  double t = 0.0;
+  long steps = 0;
+  for (double tc : check_times) {
+    const long n = std::max(1L, static_cast<long>(std::ceil((tc - t) / dt0)));
+    for (long q = 0; q < n; ++q) fluid.step(s, acc, (tc - t) / n);
+    steps += n;
+    t = tc;
+    std::vector<double> sum(nz, 0.0), cnt(nz, 0.0);
+    double dev = 0.0;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (s.is_wall(i)) continue;
+      const int l = std::clamp(static_cast<int>((s.x[i].z() - fp.wall_z[0]) / dx), 0, nz - 1);
+      sum[l] += s.v[i].x();
+      cnt[l] += 1.0;
+      dev = std::max(dev, std::abs(fp.mass * s.d[i] / fp.eos.rho_ref - 1.0));
+    }
+    double err = 0.0;
+    for (int l = 0; l < nz; ++l)
+      if (cnt[l] > 0)
+        err = std::max(err,
+                       std::abs(sum[l] / cnt[l] - couette_series((l + 0.5) * dx, t, L, V, nu)) / V);
+    out.times.push_back(t);
+    out.profile_err.push_back(err);
+    out.density_dev = std::max(out.density_dev, dev);
+  }
+  // wall shear stress: the fluid's force on the walls per area against eta 2V/L (steady)
+  const double area = box.length.x() * box.length.y();
+  const double sigma = 0.5 * (s.wall_force[0].x() - s.wall_force[1].x()) / area;
+  out.wall_stress_ratio = sigma / (fp.eta * 2.0 * V / L);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.particles = static_cast<long>(s.x.size());
+  out.steps = steps;
+  return out;
+}
+
 }  // namespace
+
+// Checked with the wall treatment as specified (Morris extrapolation, beta <= 1.5, physics.md
+// 2.4). With the cap, every wall particle of a fluid particle in the first layers gets beta = 1.5
+// (1 + s_B/s_a >= 2 there), which acts as a partial slip of ~0.25 dx: at L_z/dx = 20 the steady
+// profile is off by 2.3 % and the wall stress by 2.4 %, so this case does not pass yet. The same
+// run without the cap is reported alongside (profile error 9e-5, stress 0.996).
+std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
+  const std::string name = "sph_couette";
+  const std::vector<double> times =
+      quick ? std::vector<double>{0.05, 0.2} : std::vector<double>{0.05, 0.2, 1.0, 2.0};
+  std::vector<CaseResult> rows;
+  for (const double beta_max : {1.5, 1e9}) {
+    const bool spec = beta_max < 2.0;
+    const std::string tag = spec ? "beta_max 1.5" : "no beta cap (report)";
+    const CouetteRun r = couette(20, times, beta_max);
+    const std::string cost = fmt::format(
+        "L_z/dx = 20, quintic r_c = 4 dx, Mach 0.1; {} particles (walls included), {} steps, "
+        "{:.1f} s",
+        r.particles, r.steps, r.seconds);
+    auto row = [&](const std::string& metric, double value, double ref, double tol, bool relative) {
+      if (!spec) return report(name, tag + ": " + metric, value, ref, cost);
+      return relative ? check_rel(name, tag + ": " + metric, value, ref, tol, cost)
+                      : check_abs(name, tag + ": " + metric, value, ref, tol, cost);
+    };
+    for (std::size_t q = 0; q < times.size(); ++q) {
+      const bool steady = times[q] >= 2.0;
+      rows.push_back(row(fmt::format("{} max |<v_x> - series| / V_w at t = {:g} L^2/nu",
+                                     steady ? "steady" : "start-up", times[q]),
+                         r.profile_err[q], 0.0, steady ? 0.01 : 0.03, false));
+    }
+    if (!quick)
+      rows.push_back(row("steady wall shear stress / (eta 2 V_w / L_z)", r.wall_stress_ratio, 1.0,
+                         0.01, true));
+    rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
+  }
+  return rows;
+}
 
 std::vector<CaseResult> case_sph_taylor_green(bool quick, const std::string&) {
   const std::string name = "sph_taylor_green";

@@ -31,6 +31,8 @@ const std::vector<ValidationCase>& validation_cases() {
        &case_ld_viscosity_phi},
       {"sph_kernel", "SPH kernels: normalisation, gradient, compact support, continuity",
        &case_sph_kernel},
+      {"sph_couette", "SPH plane Couette start-up between moving walls vs the series solution",
+       &case_sph_couette},
       {"sph_taylor_green", "decaying Taylor-Green vortex, periodic, Re = 10: decay rate",
        &case_sph_taylor_green},
   };
