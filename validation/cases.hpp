@@ -18,6 +18,7 @@ std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out
 std::vector<CaseResult> case_sph_kernel(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_sph_taylor_green(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_sph_couette(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_sph_poiseuille(bool quick, const std::string& out_dir);
 
 // A row: passed = |value - reference| <= tolerance.
 CaseResult check_abs(const std::string& name, const std::string& metric, double value,

@@ -179,11 +179,26 @@ double couette_series(double z, double t, double L, double V, double nu) {
 struct CouetteRun {
   std::vector<double> times, profile_err;  // max over layers |<v_x> - u| / V at each time
   double wall_stress_ratio = 0.0, density_dev = 0.0, seconds = 0.0;
+  double centre_ratio = 0.0;  // centre-line <v_x> / V at the last check time
   long particles = 0, steps = 0;
 };
 
-CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_max) {
+// Plane Poiseuille flow: walls at rest, body force g along x; steady u = g z (L - z) / (2 nu),
+// centre-line g L^2 / (8 nu); from rest the modes decay as exp(-nu (n pi / L)^2 t) (n odd), so
+// by t = 2 L^2/nu the flow is steady to e^-20.
+double poiseuille_steady(double z, double L, double g, double nu) {
+  return g * z * (L - z) / (2.0 * nu);
+}
+
+// Channel flow between walls at z = 0, L (fluid at rest at t = 0): plane Couette with the walls
+// at -V, +V (poiseuille = false), or body-force-driven Poiseuille with walls at rest and the
+// body force set so that the centre-line speed is V (poiseuille = true). The error is the max
+// over layers of |<v_x> - u| / V against the series (Couette) or the steady profile (Poiseuille,
+// meaningful at the steady check time only).
+CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_max,
+                   bool poiseuille = false) {
   const double L = 1.0, V = 1.0, nu = 1.0, rho0 = 1.0, c = 10.0 * V, dx = L / nz;
+  const double g = poiseuille ? 8.0 * nu * V / (L * L) : 0.0;
   const int nxy = 10, nw = 4;  // wall layers: 4 dx = r_c thick
   Box box;
   box.length = Vec3(nxy * dx, nxy * dx, (nz + 2 * nw) * dx);
@@ -192,8 +207,9 @@ CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_m
   fp.walls = true;
   fp.wall_z[0] = nw * dx;
   fp.wall_z[1] = (nw + nz) * dx;
-  fp.wall_speed = V;
+  fp.wall_speed = poiseuille ? 0.0 : V;
   fp.beta_max = beta_max;
+  fp.body_force = Vec3(g, 0.0, 0.0);
   FluidState s;
   for (int i = 0; i < nxy; ++i)
     for (int j = 0; j < nxy; ++j)
@@ -201,7 +217,7 @@ CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_m
         s.x.emplace_back((i + 0.5) * dx, (j + 0.5) * dx, (l + 0.5) * dx);
         const int side = l < nw ? 0 : (l >= nw + nz ? 1 : -1);
         s.wall.push_back(side);
-        s.v.emplace_back(side < 0 ? 0.0 : (side == 0 ? -V : V), 0.0, 0.0);
+        s.v.emplace_back(side < 0 ? 0.0 : (side == 0 ? -fp.wall_speed : fp.wall_speed), 0.0, 0.0);
       }
   const QuinticSpline kernel(4.0 * dx / 3.0);
   fp.mass = rho0 * dx * dx * dx;
@@ -240,10 +256,20 @@ CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_m
     double err = 0.0;
     for (int l = 0; l < nz; ++l)
       if (cnt[l] > 0)
-        err = std::max(err,
-                       std::abs(sum[l] / cnt[l] - couette_series((l + 0.5) * dx, t, L, V, nu)) / V);
+        err = std::max(err, std::abs(sum[l] / cnt[l] -
+                                     (poiseuille ? poiseuille_steady((l + 0.5) * dx, L, g, nu)
+                                                 : couette_series((l + 0.5) * dx, t, L, V, nu))) /
+                                V);
     out.times.push_back(t);
     out.profile_err.push_back(err);
+    const int mid = nz / 2;  // layers mid - 1 and mid straddle the centre line
+    if (cnt[mid] > 0 && cnt[mid - 1] > 0) {
+      const double zc = 0.5 * L, z1 = (mid - 0.5) * dx;
+      // the two central layers sit at z_c -+ dx/2: correct them to the centre with the profile
+      const double corr =
+          poiseuille ? poiseuille_steady(zc, L, g, nu) - poiseuille_steady(z1, L, g, nu) : 0.0;
+      out.centre_ratio = (0.5 * (sum[mid] / cnt[mid] + sum[mid - 1] / cnt[mid - 1]) + corr) / V;
+    }
     out.density_dev = std::max(out.density_dev, dev);
   }
   // wall shear stress: the fluid's force on the walls per area against eta 2V/L (steady)
@@ -291,6 +317,34 @@ std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
       rows.push_back(row("steady wall shear stress / (eta 2 V_w / L_z)", r.wall_stress_ratio, 1.0,
                          0.01, true));
     rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
+  }
+  return rows;
+}
+
+// Same wall treatment as sph_couette (beta_max 1.5 checked, the uncapped run reported).
+std::vector<CaseResult> case_sph_poiseuille(bool quick, const std::string&) {
+  const std::string name = "sph_poiseuille";
+  const std::vector<double> times{quick ? 0.5 : 2.0};
+  std::vector<CaseResult> rows;
+  for (const double beta_max : {1.5, 1e9}) {
+    const bool spec = beta_max < 2.0;
+    const std::string tag = spec ? "beta_max 1.5" : "no beta cap (report)";
+    const CouetteRun r = couette(20, times, beta_max, true);
+    const std::string cost = fmt::format(
+        "L_z/dx = 20, quintic r_c = 4 dx, Mach 0.1, Re 1; {} particles, {} steps, {:.1f} s",
+        r.particles, r.steps, r.seconds);
+    if (quick) {  // not yet steady: a finite, bounded flow only
+      rows.push_back(check_true(name, tag + ": finite flow at t = 0.5 L^2/nu",
+                                std::isfinite(r.centre_ratio) && r.centre_ratio < 1.05, cost));
+      continue;
+    }
+    auto row = [&](const std::string& metric, double value, double ref, double tol) {
+      return spec ? check_abs(name, tag + ": " + metric, value, ref, tol, cost)
+                  : report(name, tag + ": " + metric, value, ref, cost);
+    };
+    rows.push_back(row("steady max |<v_x> - u| / u_centre", r.profile_err[0], 0.0, 0.01));
+    rows.push_back(row("centre-line velocity / g L^2/(8 nu)", r.centre_ratio, 1.0, 0.01));
+    rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01));
   }
   return rows;
 }

@@ -33,6 +33,8 @@ const std::vector<ValidationCase>& validation_cases() {
        &case_sph_kernel},
       {"sph_couette", "SPH plane Couette start-up between moving walls vs the series solution",
        &case_sph_couette},
+      {"sph_poiseuille", "SPH body-force-driven flow between walls at rest: steady profile",
+       &case_sph_poiseuille},
       {"sph_taylor_green", "decaying Taylor-Green vortex, periodic, Re = 10: decay rate",
        &case_sph_taylor_green},
   };
