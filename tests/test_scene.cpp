@@ -1,6 +1,7 @@
 // Strict scene parsing: every category of bad input is an InputError naming the file and key,
 // and the CLI exits non-zero with one clear line (never a crash).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -198,5 +199,15 @@ TEST(Cli, BadInputExitsNonZeroWithMessage) {
   EXPECT_NE(forces.find("\"lubrication\""), std::string::npos);
   EXPECT_NE(forces.find("\"repulsion\""), std::string::npos);
   EXPECT_NE(run("forces ld_default --json /nonexistent_dir/f.json", out), 0);
+  // restart and checkpoint options: bad files and values are errors with exit code 2
+  auto exit_code = [](int rc) { return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1; };
+  EXPECT_EQ(exit_code(run("run --restart " + dir + "/missing.h5", out)), 2);
+  EXPECT_NE(out.find("missing.h5"), std::string::npos) << out;
+  EXPECT_EQ(exit_code(run("run --restart " + dir + "/f.json", out)), 2);  // not HDF5
+  EXPECT_EQ(exit_code(run("run --checkpoint-every -5", out)), 2);
+  EXPECT_NE(out.find("--checkpoint-every"), std::string::npos) << out;
+  EXPECT_EQ(exit_code(run("run --stop-after x", out)), 2);
+  EXPECT_EQ(exit_code(run("plot " + dir + "/no_such_run", out)), 2);
+  EXPECT_NE(out.find("no_such_run"), std::string::npos) << out;
   std::filesystem::remove_all(dir);
 }

@@ -184,10 +184,10 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", ro.quiet, "no progress and no scene description on stderr");
   run->add_option("--checkpoint-every", ro.checkpoint_every,
                   "write OUT/checkpoint.h5 every this many steps (atomically replaced)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0L, 1000000000000L));
   run->add_option("--stop-after", ro.stop_after,
                   "stop after this step with a checkpoint (continue later with --restart)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0L, 1000000000000L));
   run->add_option("--restart", ro.restart, "continue the run of a checkpoint file");
   auto* desc = app.add_subcommand("describe", "print the resolved scene");
   desc->add_option("scene", scene, "scene TOML file or embedded scene name");
@@ -217,7 +217,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help / --version exit 0; every bad command line exits 2, like bad input files
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     if (*run) return cmd_run(ro);
