@@ -317,6 +317,18 @@ std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
       rows.push_back(row("steady wall shear stress / (eta 2 V_w / L_z)", r.wall_stress_ratio, 1.0,
                          0.01, true));
     rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
+    if (!quick) {
+      // resolution study: L_z/dx = 10 against 20 (steady), the first entries of the
+      // accuracy-versus-cost table
+      const CouetteRun c = couette(10, {2.0}, beta_max);
+      const double e10 = std::abs(c.wall_stress_ratio - 1.0),
+                   e20 = std::abs(r.wall_stress_ratio - 1.0);
+      rows.push_back(report(
+          name, tag + ": L_z/dx = 10 steady wall stress / (eta 2 V_w / L_z)", c.wall_stress_ratio,
+          1.0, fmt::format("{} particles, {} steps, {:.1f} s", c.particles, c.steps, c.seconds)));
+      rows.push_back(report(name, tag + ": observed order of the wall-stress error, 10 -> 20",
+                            std::log(e10 / e20) / std::log(2.0), 1.0, "log2 of the error ratio"));
+    }
   }
   return rows;
 }
