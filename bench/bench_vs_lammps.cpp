@@ -14,7 +14,6 @@
 // After the runs a table gives seconds per sphere-step and the ratio LAMMPS / sphlub (> 1: sphlub
 // faster). Speed is reported, never asserted.
 #include <benchmark/benchmark.h>
-#include <lammps/library.h>
 
 #include <chrono>
 #include <cmath>
@@ -30,10 +29,13 @@
 
 #include "core/constants.hpp"
 #include "io/scene.hpp"
+#include "reference/drivers/lammps_session.hpp"
 #include "sim/simulation.hpp"
 
 namespace {
 
+using sphlub::flatten;
+using sphlub::LammpsSession;
 using sphlub::Simulation;
 using sphlub::Spheres;
 using sphlub::Vec3;
@@ -47,9 +49,7 @@ double box_side(int n) {
 }
 
 std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return sphlub::lammps_number(v);
 }
 
 std::string scene_text(int n, const std::string& model, const std::string& integrator) {
@@ -90,64 +90,39 @@ Simulation& sphlub_sim(int n, const std::string& model, const std::string& integ
 }
 
 // One serial LAMMPS instance per (N, model) holding the same configuration.
-class Lammps {
- public:
-  Lammps(int n, const std::string& model) {
-    const std::string log =
-        (std::filesystem::temp_directory_path() / "sphlub_bench_vs_lammps.log").string();
-    std::vector<std::string> args = {"bench", "-screen", "none", "-log", log, "-nocite"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    h_ = lammps_open_no_mpi(static_cast<int>(argv.size()), argv.data(), nullptr);
-    const Spheres& s = configuration(n);
-    const std::string l = num(box_side(n));
-    for (const std::string& c :
-         {std::string("units lj"), std::string("atom_style sphere"),
-          std::string("atom_modify map array"), std::string("boundary p p p"),
-          std::string("comm_modify vel yes"), "region box block 0 " + l + " 0 " + l + " 0 " + l,
-          std::string("create_box 1 box")})
-      cmd(c);
-    std::vector<double> x, v, w;
-    std::vector<int> type(s.size(), 1);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      x.insert(x.end(), {s.x[i].x(), s.x[i].y(), s.x[i].z()});
-      v.insert(v.end(), {s.v[i].x(), s.v[i].y(), s.v[i].z()});
-      w.insert(w.end(), {s.omega[i].x(), s.omega[i].y(), s.omega[i].z()});
-    }
-    lammps_create_atoms(h_, static_cast<int>(s.size()), nullptr, type.data(), x.data(), v.data(),
-                        nullptr, 0);
-    cmd("set type 1 diameter 2.0");
-    cmd("set type 1 density 1.0");
-    lammps_scatter_atoms(h_, const_cast<char*>("omega"), 1, 3, w.data());
-    cmd(std::string("pair_style lubricate 1.0 ") + (model == "squeeze" ? "0" : "1") +
-        " 0 2.0001 2.5");
-    cmd("pair_coeff * *");
-    cmd("neighbor 0.3 bin");
-    cmd("neigh_modify every 1 delay 0 check yes");
-    cmd("fix move all nve/sphere");
-    cmd("timestep " + num(kDt));
-    cmd("run 0");
-  }
-  ~Lammps() { lammps_close(h_); }
-  void cmd(const std::string& c) {
-    lammps_command(h_, c.c_str());
-    if (lammps_has_error(h_)) {
-      char buf[512];
-      lammps_get_last_error_message(h_, buf, sizeof buf);
-      std::fprintf(stderr, "bench_vs_lammps: LAMMPS error on '%s': %s\n", c.c_str(), buf);
-      std::exit(1);
-    }
-  }
-
- private:
-  void* h_;
-};
-
-Lammps& lammps(int n, const std::string& model) {
-  static std::map<std::pair<int, std::string>, std::unique_ptr<Lammps>> cache;
+LammpsSession& lammps(int n, const std::string& model) {
+  static std::map<std::pair<int, std::string>, std::unique_ptr<LammpsSession>> cache;
   auto& slot = cache[{n, model}];
-  if (!slot) slot = std::make_unique<Lammps>(n, model);
-  return *slot;
+  if (slot) return *slot;
+  slot = std::make_unique<LammpsSession>(
+      "bench_vs_lammps",
+      (std::filesystem::temp_directory_path() / "sphlub_bench_vs_lammps.log").string());
+  LammpsSession& l = *slot;
+  const Spheres& s = configuration(n);
+  const std::string side = num(box_side(n));
+  for (const std::string& c : {std::string("units lj"), std::string("atom_style sphere"),
+                               std::string("atom_modify map array"), std::string("boundary p p p"),
+                               std::string("comm_modify vel yes"),
+                               "region box block 0 " + side + " 0 " + side + " 0 " + side,
+                               std::string("create_box 1 box")})
+    l.cmd(c);
+  const std::vector<double> x = flatten(s.x), v = flatten(s.v);
+  std::vector<int> type(s.size(), 1);
+  lammps_create_atoms(l.handle(), static_cast<int>(s.size()), nullptr, type.data(), x.data(),
+                      v.data(), nullptr, 0);
+  l.check("lammps_create_atoms");
+  l.cmd("set type 1 diameter 2.0");
+  l.cmd("set type 1 density 1.0");
+  l.scatter("omega", 3, flatten(s.omega));
+  l.cmd(std::string("pair_style lubricate 1.0 ") + (model == "squeeze" ? "0" : "1") +
+        " 0 2.0001 2.5");
+  l.cmd("pair_coeff * *");
+  l.cmd("neighbor 0.3 bin");
+  l.cmd("neigh_modify every 1 delay 0 check yes");
+  l.cmd("fix move all nve/sphere");
+  l.cmd("timestep " + num(kDt));
+  l.cmd("run 0");
+  return l;
 }
 
 // Seconds per sphere-step of each benchmark, for the ratio table.
@@ -174,7 +149,7 @@ void timed_loop(benchmark::State& state, const std::string& what, const std::str
 
 void BM_Lammps(benchmark::State& state, const std::string& model) {
   const int n = static_cast<int>(state.range(0));
-  Lammps& l = lammps(n, model);
+  LammpsSession& l = lammps(n, model);
   const std::string run = "run " + std::to_string(kLammpsStepsPerIteration) + " pre no post no";
   timed_loop(state, "lammps_step", model, n, kLammpsStepsPerIteration, [&] { l.cmd(run); });
 }

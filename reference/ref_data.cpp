@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <filesystem>
 
 #include "core/error.hpp"
 
@@ -92,6 +93,17 @@ PairList read_pairs(const h5::File& f, const std::string& name) {
   for (std::size_t k = 0; k < m; ++k)
     p.ij.push_back({static_cast<int>(ij[2 * k]), static_cast<int>(ij[2 * k + 1])});
   return p;
+}
+
+std::vector<std::string> files_with_prefix(const std::string& dir, const std::string& prefix) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(prefix) && name.ends_with(".h5")) files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 double max_relative_deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {

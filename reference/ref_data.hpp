@@ -56,6 +56,9 @@ struct PairList {
 void write_pairs(h5::File& f, const std::string& name, const PairList& p);
 PairList read_pairs(const h5::File& f, const std::string& name);
 
+// The files `prefix`*.h5 in `dir`, sorted; empty if there are none or the folder cannot be read.
+std::vector<std::string> files_with_prefix(const std::string& dir, const std::string& prefix);
+
 // max_i |a_i - b_i| / max_i |b_i| over the sphere vectors (b the reference); 0 if both vanish.
 double max_relative_deviation(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
 

@@ -29,15 +29,7 @@ constexpr double kDistanceTolerance = 1e-12;
 
 std::vector<std::string> reference_files() {
   const char* dir = std::getenv("SPHLUB_CROSSCHECK_DIR");
-  if (!dir) return {};
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("lammps_", 0) == 0 && e.path().extension() == ".h5")
-      files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
+  return dir ? refdata::files_with_prefix(dir, "lammps_") : std::vector<std::string>{};
 }
 
 // Pairs (i < j, sorted) with minimum-image centre distance below rc, from the production list.

@@ -55,14 +55,7 @@ std::vector<std::string> all_reference_files() {
     ADD_FAILURE() << "SPHLUB_CROSSCHECK_DIR is not set (the directory with openmm_*.h5)";
     return {};
   }
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.starts_with("openmm_") && name.ends_with(".h5")) files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  if (ec) ADD_FAILURE() << "cannot read SPHLUB_CROSSCHECK_DIR=" << dir << ": " << ec.message();
+  const std::vector<std::string> files = refdata::files_with_prefix(dir, "openmm_");
   if (files.empty()) ADD_FAILURE() << "no openmm_*.h5 in SPHLUB_CROSSCHECK_DIR=" << dir;
   return files;
 }

@@ -176,7 +176,7 @@ double couette_series(double z, double t, double L, double V, double nu) {
   return u;
 }
 
-struct CouetteRun {
+struct ChannelRun {
   std::vector<double> times, profile_err;  // max over layers |<v_x> - u| / V at each time
   double wall_stress_ratio = 0.0, density_dev = 0.0, seconds = 0.0;
   double centre_ratio = 0.0;  // centre-line <v_x> / V at the last check time
@@ -195,8 +195,8 @@ double poiseuille_steady(double z, double L, double g, double nu) {
 // body force set so that the centre-line speed is V (poiseuille = true). The error is the max
 // over layers of |<v_x> - u| / V against the series (Couette) or the steady profile (Poiseuille,
 // meaningful at the steady check time only).
-CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_max,
-                   bool poiseuille = false) {
+ChannelRun channel_flow(int nz, const std::vector<double>& check_times, double beta_max,
+                        bool poiseuille = false) {
   const double L = 1.0, V = 1.0, nu = 1.0, rho0 = 1.0, c = 10.0 * V, dx = L / nz;
   const double g = poiseuille ? 8.0 * nu * V / (L * L) : 0.0;
   const int nxy = 10, nw = 4;  // wall layers: 4 dx = r_c thick
@@ -236,7 +236,7 @@ CouetteRun couette(int nz, const std::vector<double>& check_times, double beta_m
   std::vector<Vec3> acc;
   fluid.accelerations(s, acc);
   const double dt0 = fluid.stable_dt(c, rho0, acc);
-  CouetteRun out;
+  ChannelRun out;
   double t = 0.0;
   long steps = 0;
   for (double tc : check_times) {
@@ -297,7 +297,7 @@ std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
   for (const double beta_max : {1.5, 1e9}) {
     const bool spec = beta_max < 2.0;
     const std::string tag = spec ? "beta_max 1.5" : "no beta cap (report)";
-    const CouetteRun r = couette(20, times, beta_max);
+    const ChannelRun r = channel_flow(20, times, beta_max);
     const std::string cost = fmt::format(
         "L_z/dx = 20, quintic r_c = 4 dx, Mach 0.1; {} particles (walls included), {} steps, "
         "{:.1f} s",
@@ -320,7 +320,7 @@ std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
     if (!quick) {
       // resolution study: L_z/dx = 10 against 20 (steady), the first entries of the
       // accuracy-versus-cost table
-      const CouetteRun c = couette(10, {2.0}, beta_max);
+      const ChannelRun c = channel_flow(10, {2.0}, beta_max);
       const double e10 = std::abs(c.wall_stress_ratio - 1.0),
                    e20 = std::abs(r.wall_stress_ratio - 1.0);
       rows.push_back(report(
@@ -341,7 +341,7 @@ std::vector<CaseResult> case_sph_poiseuille(bool quick, const std::string&) {
   for (const double beta_max : {1.5, 1e9}) {
     const bool spec = beta_max < 2.0;
     const std::string tag = spec ? "beta_max 1.5" : "no beta cap (report)";
-    const CouetteRun r = couette(20, times, beta_max, true);
+    const ChannelRun r = channel_flow(20, times, beta_max, true);
     const std::string cost = fmt::format(
         "L_z/dx = 20, quintic r_c = 4 dx, Mach 0.1, Re 1; {} particles, {} steps, {:.1f} s",
         r.particles, r.steps, r.seconds);

@@ -17,8 +17,6 @@
 // The LAMMPS formula and the pitfalls avoided here are in shared/docs/reference-codes.md.
 // LAMMPS calls exit() on any error, so this runs as its own process; its log goes to a file in
 // the system temp directory, printed at start.
-#include <lammps/library.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -30,6 +28,7 @@
 #include <vector>
 
 #include "reference/brute_force_pairs.hpp"
+#include "reference/drivers/lammps_session.hpp"
 #include "reference/ref_data.hpp"
 
 using namespace sphlub;
@@ -62,68 +61,8 @@ const std::vector<LubSetting> kSettings = {
 };
 const std::vector<double> kPairCutoffs = {2.5, 3.0};
 
-class Lammps {
- public:
-  explicit Lammps(const std::string& log) {
-    std::vector<std::string> args = {
-        "sphlub_ref_lammps", "-screen", "none", "-log", log, "-nocite"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    h_ = lammps_open_no_mpi(static_cast<int>(argv.size()), argv.data(), nullptr);
-    if (!h_) {
-      std::cerr << "sphlub_ref_lammps: cannot start LAMMPS\n";
-      std::exit(1);
-    }
-  }
-  ~Lammps() { lammps_close(h_); }
-  void cmd(const std::string& c) {
-    lammps_command(h_, c.c_str());
-    check(c);
-  }
-  // Library calls report failures as warnings, not through exit(): stop on any.
-  void check(const std::string& what) {
-    if (lammps_has_error(h_)) {
-      char buf[1024];
-      lammps_get_last_error_message(h_, buf, sizeof buf);
-      std::cerr << "sphlub_ref_lammps: LAMMPS error on '" << what << "': " << buf << "\n";
-      std::exit(1);
-    }
-  }
-  std::vector<double> gather(const char* name, int count) {
-    std::vector<double> out(static_cast<std::size_t>(count) * natoms());
-    lammps_gather_atoms(h_, const_cast<char*>(name), 1, count, out.data());
-    check(std::string("lammps_gather_atoms ") + name);
-    return out;
-  }
-  void scatter(const char* name, int count, std::vector<double> data) {
-    lammps_scatter_atoms(h_, const_cast<char*>(name), 1, count, data.data());
-    check(std::string("lammps_scatter_atoms ") + name);
-  }
-  std::size_t natoms() { return static_cast<std::size_t>(lammps_get_natoms(h_)); }
-  int version() { return lammps_version(h_); }
-  void* handle() { return h_; }
-
- private:
-  void* h_;
-};
-
-// Full-precision number for LAMMPS commands (std::to_string keeps 6 decimals only).
 std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::vector<Vec3> to_vec3(const std::vector<double>& flat) {
-  std::vector<Vec3> v(flat.size() / 3);
-  for (std::size_t i = 0; i < v.size(); ++i)
-    v[i] = Vec3(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
-  return v;
-}
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> f;
-  for (const Vec3& x : v) f.insert(f.end(), {x.x(), x.y(), x.z()});
-  return f;
+  return lammps_number(v);
 }
 
 Box box_of(const ConfigSpec& c) {
@@ -141,7 +80,7 @@ Box box_of(const ConfigSpec& c) {
 }
 
 // Step 1: compress a random dilute placement to the target box with a soft potential.
-void build_packing(Lammps& lmp, const ConfigSpec& c, const Box& box, std::int64_t seed) {
+void build_packing(LammpsSession& lmp, const ConfigSpec& c, const Box& box, std::int64_t seed) {
   const double dilute = c.walls ? std::sqrt(c.phi / 0.05) : std::cbrt(c.phi / 0.05);
   const double lx0 = box.length.x() * std::max(dilute, 1.0);
   const double lz0 = c.walls ? box.length.z() : lx0;
@@ -250,7 +189,8 @@ int set_near_contacts(const Box& box, Spheres& s, bool walls, std::mt19937_64& r
 }
 
 // Step 3: lubricate forces and torques for one setting.
-void lubricate(Lammps& lmp, const LubSetting& st, std::vector<Vec3>& f, std::vector<Vec3>& t) {
+void lubricate(LammpsSession& lmp, const LubSetting& st, std::vector<Vec3>& f,
+               std::vector<Vec3>& t) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "pair_style lubricate 1.0 %d 0 %.17g %.17g", st.flaglog,
                 2.0 + st.h_min, 2.0 + st.h_cut);
@@ -262,7 +202,7 @@ void lubricate(Lammps& lmp, const LubSetting& st, std::vector<Vec3>& f, std::vec
 }
 
 // Step 4: neighbour pairs within centre distance rc, as LAMMPS's half list reports them.
-refdata::PairList list_pairs(Lammps& lmp, double rc) {
+refdata::PairList list_pairs(LammpsSession& lmp, double rc) {
   lmp.cmd("pair_style zero " + num(rc));
   lmp.cmd("pair_coeff * *");
   lmp.cmd("compute plist all property/local patom1 patom2");
@@ -309,7 +249,7 @@ void make_file(const ConfigSpec& c, std::int64_t seed, const std::string& out_di
                const std::string& command, const std::string& log) {
   std::cout << "== " << c.name << ": phi " << c.phi << ", N " << c.n
             << (c.walls ? ", walls (p p f)" : ", periodic") << ", seed " << seed << std::endl;
-  Lammps lmp(log);
+  LammpsSession lmp("sphlub_ref_lammps", log);
   Box box = box_of(c);
   build_packing(lmp, c, box, seed);
   // The box exactly as LAMMPS holds it, origin moved to 0.

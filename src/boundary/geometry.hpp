@@ -2,7 +2,10 @@
 // z = L_z (plane Couette: the bottom wall moves at -V_w e_x, the top wall at +V_w e_x; x and y
 // periodic). All lengths in a, speeds in a F0/(eta0 a^2).
 #pragma once
+#include <cmath>
+
 #include "core/box.hpp"
+#include "core/spheres.hpp"
 
 namespace sphlub {
 
@@ -27,5 +30,22 @@ struct Geometry {
     return side == 0 ? x.z() - radius : box.length.z() - x.z() - radius;
   }
 };
+
+// The geometry of sphere pair p if its surface gap is below `cut`: d = x_i - x_j (minimum
+// image), r = |d|, gap = r - a_i - a_j. Pairs out of reach are rejected on r^2, before any sqrt
+// (most pairs of a Verlet list), and so are coincident centres.
+struct PairGap {
+  Vec3 d;
+  double r, gap;
+};
+inline bool pair_gap_below(const Box& box, const Spheres& s, IndexPair p, double cut,
+                           PairGap& out) {
+  out.d = box.min_image(s.x[p.i] - s.x[p.j]);
+  const double reach = s.radius[p.i] + s.radius[p.j] + cut, r2 = out.d.squaredNorm();
+  if (!(r2 < reach * reach) || r2 == 0.0) return false;
+  out.r = std::sqrt(r2);
+  out.gap = out.r - s.radius[p.i] - s.radius[p.j];
+  return out.gap < cut;
+}
 
 }  // namespace sphlub

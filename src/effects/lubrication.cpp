@@ -120,17 +120,13 @@ double Lubrication::explicit_limit(double a, double m) const {
 
 bool Lubrication::contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p,
                                    Contact& out) const {
-  const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
-  const double ai = s.radius[p.i], aj = s.radius[p.j];
-  const double r2 = d.squaredNorm(), reach = ai + aj + p_.h_cut;
-  if (!(r2 < reach * reach) || r2 == 0.0) return false;  // most list pairs end here, no sqrt
-  const double r = std::sqrt(r2);
-  const double h = r - ai - aj;
-  if (!(h < p_.h_cut)) return false;
+  PairGap g;
+  if (!pair_gap_below(geo.box, s, p, p_.h_cut, g)) return false;
+  const double ai = s.radius[p.i], aj = s.radius[p.j], h = g.gap;
   out.i = p.i;
   out.j = p.j;
-  out.d = d;
-  out.n = d / r;
+  out.d = g.d;
+  out.n = g.d / g.r;
   out.h = h;
   out.a_red = ai * aj / (ai + aj);
   out.c = pair_coefficients(h, ai, aj);

@@ -145,15 +145,11 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
 void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
                                 const std::vector<IndexPair>& pairs, double cut) {
   contacts_.clear();
+  PairGap g;
   for (const IndexPair& p : pairs) {
-    const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
-    const double reach = s.radius[p.i] + s.radius[p.j] + cut, r2 = d.squaredNorm();
-    if (!(r2 < reach * reach) || r2 == 0.0) continue;
-    const double r = std::sqrt(r2);
-    const double gap = r - s.radius[p.i] - s.radius[p.j];
-    if (!(gap < cut)) continue;
+    if (!pair_gap_below(geo.box, s, p, cut, g)) continue;
     contacts_.push_back(
-        {p, false, gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), d / r});
+        {p, false, g.gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), g.d / g.r});
   }
   if (!geo.walls.enabled) return;
   for (std::size_t i = 0; i < s.size(); ++i) {

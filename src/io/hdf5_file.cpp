@@ -174,15 +174,15 @@ void File::write_attr_int(const std::string& object, const std::string& name, st
   write_scalar_attr(object, name, static_cast<std::int64_t>(H5T_NATIVE_INT64), &value);
 }
 
-void File::write_scalar_attr(const std::string& object, const std::string& name,
-                             std::int64_t type, const void* value) {
+void File::write_scalar_attr(const std::string& object, const std::string& name, std::int64_t type,
+                             const void* value) {
   if (!exists(object)) make_group(object);
   Handle space{H5Screate(H5S_SCALAR), H5Sclose};
   H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
-  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
-                             static_cast<hid_t>(type), space.id, H5P_DEFAULT, H5P_DEFAULT,
-                             H5P_DEFAULT),
-           H5Aclose};
+  Handle a{
+      H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
+                        static_cast<hid_t>(type), space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      H5Aclose};
   if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
   H5Awrite(a.id, static_cast<hid_t>(type), value);
 }

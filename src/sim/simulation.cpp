@@ -115,7 +115,6 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
   }
   // the accumulators live in rs_ so that a checkpoint holds them and a restart continues them
   RunResult& res = rs_.res;
-  const Vec3& p0 = rs_.p0;
   Vec3& wall_impulse = rs_.wall_impulse;
   double& wall_impulse_abs = rs_.wall_impulse_abs;
   std::vector<double>& sig_acc = rs_.sig_acc;
@@ -240,12 +239,11 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
   out.interrupted = interrupted;
   out.steps_done = rs_.k;
   if (observer) observer->on_end(*this);
-  finish_result(out, t0, stress_n, nbins);
+  finish_result(out, t0);
   return out;
 }
 
-void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_point t0,
-                               long stress_n, std::size_t nbins) const {
+void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_point t0) const {
   using clock = std::chrono::steady_clock;
   const std::size_t nc = ff_.effects.size();
   const double lz = geo_.box.length.z();
@@ -254,7 +252,8 @@ void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_p
   const Vec3& wall_impulse = rs_.wall_impulse;
   const double wall_impulse_abs = rs_.wall_impulse_abs;
   const std::vector<Mat3>& stress_acc = rs_.stress_acc;
-  const long fits = rs_.fits;
+  const long stress_n = rs_.stress_n, fits = rs_.fits;
+  const std::size_t nbins = rs_.vx_sum.size();
   for (std::size_t b = 0; b < nbins; ++b) {
     prof.z.push_back((static_cast<double>(b) + 0.5) * lz / static_cast<double>(nbins));
     prof.vx_mean.push_back(prof.count[b] ? rs_.vx_sum[b] / static_cast<double>(prof.count[b])

@@ -174,8 +174,8 @@ class Simulation {
   RunState rs_;
   const volatile std::sig_atomic_t* stop_flag_ = nullptr;
   long stop_at_ = 0;
-  void finish_result(RunResult& res, std::chrono::steady_clock::time_point t0, long stress_n,
-                     std::size_t nbins) const;
+  // Averages, errors and the profile of a (possibly partial) run from rs_ into res.
+  void finish_result(RunResult& res, std::chrono::steady_clock::time_point t0) const;
 };
 
 }  // namespace sphlub
