@@ -65,7 +65,7 @@ function(sphlub_python_has module out)
 endfunction()
 set(clients_dir ${CMAKE_BINARY_DIR}/clients_run)
 add_test(NAME clients_make_run
-  COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:sphlub> run ld_default --out ${clients_dir}
+  COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:sphlub> run ld_thinning --out ${clients_dir}
           --set run.strain=0.2 --set run.transient_strain=0.05 --set output.trajectory_every=100
           --set output.progress=false)
 set_tests_properties(clients_make_run PROPERTIES LABELS clients TIMEOUT 300

@@ -147,6 +147,8 @@ TEST(Scene, LoadedFilesOverlapsAndUnreadable) {
 
 TEST(Scene, SetOverridesApplyAndDefaultSceneLoads) {
   Scene sc = load_scene("", {"walls.gdot_star=100", "lubrication.model=squeeze", "run.strain=0.1"});
+  EXPECT_EQ(sc.name, "sph_suspension");
+  EXPECT_TRUE(sc.fluid.enabled);
   EXPECT_DOUBLE_EQ(sc.walls.gdot_star, 100.0);
   EXPECT_EQ(sc.effects[0]->parameters()[0].value, "\"squeeze\"");
   for (const std::string& n : embedded_scene_names()) EXPECT_NO_THROW(load_scene(n));
@@ -174,11 +176,14 @@ TEST(Cli, BadInputExitsNonZeroWithMessage) {
   }
   EXPECT_NE(run("describe " + dir + "/bad.toml", out), 0);
   EXPECT_NE(out.find("bad.toml"), std::string::npos) << out;
-  EXPECT_EQ(run("describe", out), 0) << out;
+  EXPECT_EQ(run("describe ld_thinning", out), 0) << out;
   EXPECT_NE(out.find("gdot* = 6 pi eta0 a^2 gdot / F0"), std::string::npos);
+  // the default scene is the SPH suspension (issue 5)
+  EXPECT_EQ(run("describe", out), 0) << out;
+  EXPECT_NE(out.find("mode: SPH suspension"), std::string::npos) << out;
   EXPECT_NE(run("validate no_such_case", out), 0);
   // a short run writes its outputs; forces writes JSON with every component
-  EXPECT_EQ(run("run --out " + dir +
+  EXPECT_EQ(run("run ld_thinning --out " + dir +
                     "/r --set run.strain=0.005 --set run.transient_strain=0 "
                     "--set output.progress=false",
                 out),
@@ -193,12 +198,12 @@ TEST(Cli, BadInputExitsNonZeroWithMessage) {
   const std::string summary((std::istreambuf_iterator<char>(sj)), {});
   EXPECT_NE(summary.find("\"eta_r\""), std::string::npos);
   EXPECT_NE(summary.find("power_law_cutoff"), std::string::npos);  // says which physics
-  EXPECT_EQ(run("forces ld_default --json " + dir + "/f.json", out), 0) << out;
+  EXPECT_EQ(run("forces ld_thinning --json " + dir + "/f.json", out), 0) << out;
   std::ifstream fj(dir + "/f.json");
   const std::string forces((std::istreambuf_iterator<char>(fj)), {});
   EXPECT_NE(forces.find("\"lubrication\""), std::string::npos);
   EXPECT_NE(forces.find("\"repulsion\""), std::string::npos);
-  EXPECT_NE(run("forces ld_default --json /nonexistent_dir/f.json", out), 0);
+  EXPECT_NE(run("forces ld_thinning --json /nonexistent_dir/f.json", out), 0);
   // restart and checkpoint options: bad files and values are errors with exit code 2
   auto exit_code = [](int rc) { return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1; };
   EXPECT_EQ(exit_code(run("run --restart " + dir + "/missing.h5", out)), 2);

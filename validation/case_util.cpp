@@ -34,3 +34,14 @@ CaseResult report(const std::string& name, const std::string& metric, double val
 }
 
 }  // namespace sphlub
+
+namespace sphlub {
+
+CaseResult costed(CaseResult c, double seconds, long particles, long steps) {
+  c.wall_seconds = seconds;
+  c.particles = particles;
+  c.steps = steps;
+  return c;
+}
+
+}  // namespace sphlub

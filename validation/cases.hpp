@@ -22,6 +22,9 @@ std::vector<CaseResult> case_sph_poiseuille(bool quick, const std::string& out_d
 std::vector<CaseResult> case_stokes_drag(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_rotating_sphere(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_two_spheres_in_fluid(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_dir);
 
 // A row: passed = |value - reference| <= tolerance.
 CaseResult check_abs(const std::string& name, const std::string& metric, double value,
@@ -32,6 +35,8 @@ CaseResult check_rel(const std::string& name, const std::string& metric, double 
 // A row for a condition (value 1/0 against reference 1).
 CaseResult check_true(const std::string& name, const std::string& metric, bool ok,
                       const std::string& detail);
+// `c` with the cost of the run that produced it (wall seconds, particles, steps).
+CaseResult costed(CaseResult c, double seconds, long particles, long steps);
 // A report-only row (always passes; tolerance NaN).
 CaseResult report(const std::string& name, const std::string& metric, double value,
                   double reference, const std::string& detail);

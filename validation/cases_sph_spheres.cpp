@@ -127,13 +127,6 @@ DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "
   return r;
 }
 
-CaseResult costed(CaseResult c, double seconds, long particles, long steps) {
-  c.wall_seconds = seconds;
-  c.particles = particles;
-  c.steps = steps;
-  return c;
-}
-
 }  // namespace
 
 std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
@@ -202,7 +195,11 @@ std::vector<CaseResult> case_rotating_sphere(bool quick, const std::string&) {
     std::string lines, tag;
     bool checked;
   };
-  std::vector<Variant> variants = {{4, "", "scene defaults", true}};
+  // quick: the extrapolation itself (no cap) is checked; the default cap's result (a miss of
+  // about 11 %, ARCHITECTURE.md "the beta cap") only in the full case
+  std::vector<Variant> variants = {
+      quick ? Variant{4, "sphere_beta_max = inf", "no beta cap", true}
+            : Variant{4, "", "scene defaults", true}};
   if (!quick) {
     variants.push_back({3, "", "scene defaults", false});
     variants.push_back({6, "", "scene defaults", false});
@@ -252,7 +249,7 @@ std::vector<CaseResult> case_two_spheres_in_fluid(bool quick, const std::string&
   const std::string name = "two_spheres_in_fluid";
   std::vector<CaseResult> rows;
   const std::vector<double> gaps = quick
-                                       ? std::vector<double>{0.5, 0.05}
+                                       ? std::vector<double>{0.1, 0.02}
                                        : std::vector<double>{1.0, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01};
   const double V = 0.05;  // relative normal speed; V a / nu = 0.05
   LubricationParams lp;

@@ -44,6 +44,13 @@ const std::vector<ValidationCase>& validation_cases() {
       {"two_spheres_in_fluid",
        "two spheres approaching in the SPH fluid: SPH + lubrication correction vs the exact series",
        &case_two_spheres_in_fluid},
+      {"dilute_viscosity", "SPH suspension, phi <= 0.1: intrinsic viscosity vs Einstein's 2.5",
+       &case_dilute_viscosity},
+      {"concentrated_viscosity",
+       "SPH suspension, phi = 0.2-0.4: eta_r between 0.8 KD and 1.25 Zarraga; LD beside",
+       &case_concentrated_viscosity},
+      {"mild_thickening", "SPH suspension, phi = 0.4, gdot* over two decades: non-decreasing",
+       &case_mild_thickening},
   };
   return cases;
 }

@@ -100,6 +100,10 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
   std::cout << "outputs: " << o.out_dir
             << "/summary.json, timeseries.csv, profiles.csv, profiles.svg, "
             << (d.flow == FluidFlow::kTaylorGreen ? "energy.svg" : "wall_stress.svg")
+            << (d.n_spheres > 0 && d.gdot > 0.0
+                    ? ", eta_r_vs_strain.svg, gap_samples.csv, gap_shear_rates.svg, "
+                      "spheres_final.csv"
+                    : "")
             << (traj ? ", trajectory.h5 (H5MD) + .xdmf (ParaView)" : "") << "\n";
   if (res.interrupted && g_stop_signal) return 128 + static_cast<int>(g_stop_signal);
   return 0;

@@ -18,7 +18,7 @@ namespace sphlub {
 
 const std::vector<std::pair<std::string, std::string>>& embedded_scene_list();  // generated
 
-const char* const kDefaultSceneName = "ld_default";
+const char* const kDefaultSceneName = "sph_suspension";
 
 std::vector<std::string> embedded_scene_names() {
   std::vector<std::string> names;

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "boundary/sphere_lattice.hpp"
+#include "effects/lubrication.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/json.hpp"
@@ -440,6 +441,8 @@ FluidSample FluidRun::sample() const {
       for (const ForceComponent& c : ff_.components) {
         q.sigma_effects[0] += c.wall_force[0].x() / area;
         q.sigma_effects[1] -= c.wall_force[1].x() / area;
+        q.sigma_by_effect.push_back(0.5 * (c.wall_force[0].x() - c.wall_force[1].x()) / area);
+        q.virial_xz_by_effect.push_back(c.stress(area * scene_.box.length.z())(0, 2));
       }
       // the fluid's bulk shear rate (physics.md 2.7): v_x(z) of the fluid particles farther than
       // bulk_margin L_z from both walls
@@ -485,9 +488,26 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
   const long frame_every = scene_.output.trajectory_every;
   if (on_frame && frame_every > 0) on_frame(*this);
   long next_profile = 1;
+  const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+  const long transient_steps =
+      d_.gdot > 0.0 ? static_cast<long>(scene_.run.transient_strain / (d_.gdot * d_.dt)) : 0;
+  std::size_t gap_pairs_seen = 0;
   for (long k = 1; k <= d_.steps; ++k) {
     step();
-    if (k % every == 0 || k == d_.steps) res.series.push_back(sample());
+    if (k % every == 0 || k == d_.steps) {
+      res.series.push_back(sample());
+      if (lub && snl_ && k > transient_steps) {
+        // spread the sample budget over the samples still to come (as Simulation::run)
+        const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
+        const long left = std::max(1L, (d_.steps - k) / every + 1);
+        const std::size_t want = std::max<std::size_t>(
+            1, (budget - std::min(budget, res.gap_samples.size())) / static_cast<std::size_t>(left));
+        gap_pairs_seen = collect_gap_samples(geo_, sp_, snl_->pairs(), *lub,
+                                             std::max<std::size_t>(1, gap_pairs_seen / want),
+                                             static_cast<std::size_t>(k / every), budget,
+                                             res.gap_samples);
+      }
+    }
     const bool last = k == d_.steps || (stop && *stop);
     if (on_frame && frame_every > 0 && (k % frame_every == 0 || last)) on_frame(*this);
     while (next_profile <= np && k >= (d_.steps * next_profile + np - 1) / np) {
@@ -549,6 +569,22 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
       eta.push_back(q.eta_r);
       gd.push_back(q.gdot_eff);
     }
+    for (const auto& e : ff_.effects) res.components.emplace_back(e->type());
+    res.sigma_component.assign(res.components.size() + 1, 0.0);
+    res.virial_xz_component.assign(res.components.size(), 0.0);
+    res.components.insert(res.components.begin(), "sph_fluid");
+    long n_avg = 0;
+    for (const FluidSample& q : res.series) {
+      if (d_.gdot * q.time < scene_.run.transient_strain || q.step == 0) continue;
+      res.sigma_component[0] += 0.5 * (q.sigma[0] + q.sigma[1]);
+      for (std::size_t c = 0; c < q.sigma_by_effect.size(); ++c) {
+        res.sigma_component[c + 1] += q.sigma_by_effect[c];
+        res.virial_xz_component[c] += q.virial_xz_by_effect[c];
+      }
+      ++n_avg;
+    }
+    for (double& v : res.sigma_component) v /= std::max(1L, n_avg);
+    for (double& v : res.virial_xz_component) v /= std::max(1L, n_avg);
     res.samples_averaged = static_cast<long>(eta.size());
     if (eta.size() >= 2) {
       const BlockAverage b =
@@ -641,13 +677,20 @@ std::string FluidRun::describe_text() const {
                    sc.title.empty() ? "" : "  (" + sc.title + ")");
   o << "units: length a, viscosity eta0, force F0; time t0 = eta0 a^2/F0, velocity a/t0\n";
   o << fmt::format(
-      "mode: SPH fluid without spheres (physics.md 2): {} kernel, number-density summation, {} "
-      "equation of state, {} viscous force, velocity Verlet{}\n",
+      "mode: {} (physics.md 2): {} kernel, number-density summation, {} "
+      "equation of state, {} viscous force, velocity Verlet{}{}\n",
+      sp_.size() > 0 ? "SPH suspension, rigid spheres of boundary particles"
+                     : "SPH fluid without spheres",
       sc.fluid.kernel, sc.fluid.eos,
       sc.fluid.viscous == "morris" ? "Morris-Fox-Zhu 1997" : "Espanol-Revenga 2003",
       sc.walls.enabled ? fmt::format("; walls of particles, Morris extrapolation beta <= {:g}",
                                      sc.fluid.wall_beta_max)
-                       : "; fully periodic");
+                       : "; fully periodic",
+      sp_.size() > 0
+          ? fmt::format("; sphere no-slip by Morris extrapolation ({}, beta <= {:g}); splitting "
+                        "integrator for the spheres (physics.md 2.6)",
+                        sc.fluid.sphere_extrapolation, sc.fluid.sphere_beta_max)
+          : "");
   o << sections_text(fluid_sections(sc));
   o << "time step: " << (sc.integrator.dt > 0.0 ? "integrator.dt" : "min of the criteria below")
     << ", shortened so that whole steps end at the run time\n";
@@ -694,6 +737,26 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
     j += ",\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot\":" + json_number(d.gdot);
     j += ",\"samples_averaged\":" + std::to_string(res.samples_averaged);
     j += ",\"min_gap\":" + json_number(res.min_gap);
+    // mean wall stress after the transient by component, and its share of eta_r
+    j += ",\"sigma_by_component\":{";
+    for (std::size_t c = 0; c < res.components.size(); ++c)
+      j += (c ? "," : "") + json_string(res.components[c]) + ":" +
+           json_number(res.sigma_component[c]);
+    j += "},\"eta_r_by_component\":{";
+    for (std::size_t c = 0; c < res.components.size(); ++c)
+      j += (c ? "," : "") + json_string(res.components[c]) + ":" +
+           json_number(res.sigma_component[c] / (d.eta * res.gdot_eff));
+    // the effects' pair stresses (sphere-sphere lubrication, repulsion): the part of the
+    // suspension stress they carry, over eta0 gdot_eff
+    j += "},\"virial_xz_by_effect\":{";
+    for (std::size_t c = 1; c < res.components.size(); ++c)
+      j += (c > 1 ? "," : "") + json_string(res.components[c]) + ":" +
+           json_number(res.virial_xz_component[c - 1]);
+    j += "},\"virial_eta_r_by_effect\":{";
+    for (std::size_t c = 1; c < res.components.size(); ++c)
+      j += (c > 1 ? "," : "") + json_string(res.components[c]) + ":" +
+           json_number(res.virial_xz_component[c - 1] / (d.eta * res.gdot_eff));
+    j += "}";
     // the SPH force and torque on each sphere at the end (at most 100 spheres listed)
     const FluidState& st = run.state();
     j += ",\"sph_force_torque\":[";
@@ -742,8 +805,24 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   write_file(path("scene.toml"),
              "# resolved scene (after --set)\n" + run.scene().source_text + "\n");
   write_file(path("describe.txt"), run.describe_text());
-  if (d.n_spheres > 0)  // loadable as a scene's spheres (source = "csv", velocities = "file")
+  if (d.n_spheres > 0) {  // loadable as a scene's spheres (source = "csv", velocities = "file")
     write_sphere_csv(path("spheres_final.csv"), run.spheres());
+    if (d.gdot > 0.0) write_gap_samples(dir, res.gap_samples, d.gdot);
+    PlotSpec ep;
+    ep.title = fmt::format("{}: eta_r = wall stress / (eta0 gdot_eff)", run.scene().name);
+    ep.xlabel = "strain";
+    ep.ylabel = "eta_r";
+    PlotSeries es;
+    es.label = fmt::format("eta_r (mean after strain {:g}: {:.3f} +- {:.3f})",
+                           run.scene().run.transient_strain, res.eta_r, res.eta_r_err);
+    for (const FluidSample& q : res.series) {
+      if (q.step == 0 || !std::isfinite(q.eta_r)) continue;
+      es.x.push_back(d.gdot * q.time);
+      es.y.push_back(q.eta_r);
+    }
+    ep.series.push_back(es);
+    write_svg_plot(path("eta_r_vs_strain.svg"), ep);
+  }
 
   PlotSpec pl;
   pl.title = fmt::format("{}: SPH (markers) vs analytic (lines)", run.scene().name);

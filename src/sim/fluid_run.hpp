@@ -23,6 +23,7 @@
 #include "io/scene.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "observables/analytic_flows.hpp"
+#include "observables/rheometry.hpp"
 #include "sph/fluid.hpp"
 
 namespace sphlub {
@@ -71,6 +72,8 @@ struct FluidSample {
   // v_x(z) over the fluid particles away from the walls, output.bulk_margin) and
   // eta_r = <sigma> / (eta0 gdot_eff); the smallest sphere-sphere / sphere-wall surface gap
   double sigma_effects[2] = {0.0, 0.0};
+  std::vector<double> sigma_by_effect;  // each effect's wall stress (mean of the two walls)
+  std::vector<double> virial_xz_by_effect;  // each effect's pair stress -W_xz / V (tension +)
   double gdot_eff = 0.0, eta_r = 0.0, min_gap = 0.0;
 };
 
@@ -89,6 +92,13 @@ struct FluidRunResult {
   // suspensions: eta_r over the samples after run.transient_strain, with its block error
   double eta_r = 0.0, eta_r_err = 0.0, gdot_eff = 0.0, min_gap = 0.0;
   long samples_averaged = 0;
+  // the mean wall stress after the transient by component: the SPH fluid's pair forces, then
+  // each effect (names in `components`), all in F0/a^2
+  std::vector<std::string> components;
+  std::vector<double> sigma_component;
+  std::vector<double> virial_xz_component;  // per effect (components[1..]): -W_xz / V
+  // (s, |n.v|, gdot_loc) of lubricated pairs after the transient (output.gap_samples at most)
+  std::vector<GapSample> gap_samples;
 };
 
 class FluidRun {

@@ -222,6 +222,44 @@ std::string forces_text(Simulation& sim) {
   return o.str();
 }
 
+void write_gap_samples(const std::string& dir, const std::vector<GapSample>& samples,
+                       double gdot) {
+  namespace fs = std::filesystem;
+  std::ostringstream gs;
+  gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = "
+        "(9/8)(|n.v|/s) sqrt(3a'/(2s)); nominal gdot = "
+     << fmt::format("{:.10g}", gdot) << "\n";
+  gs << "s,v_n,gdot_loc,gdot_loc_over_gdot\n";
+  for (const GapSample& g : samples)
+    gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc,
+                      gdot > 0 ? g.gdot_loc / gdot : 0.0);
+  write_file((fs::path(dir) / "gap_samples.csv").string(), gs.str());
+  if (!samples.empty() && gdot > 0) {
+    PlotSpec g;
+    g.title = "local gap shear rate (seed Fig. 2)";
+    g.xlabel = "gap s / a";
+    g.ylabel = "gdot_loc / gdot";
+    g.log_x = g.log_y = true;
+    PlotSeries sc;
+    sc.label = "lubricated pairs";
+    sc.line = false;
+    sc.markers = true;
+    for (const GapSample& q : samples) {
+      sc.x.push_back(q.s);
+      sc.y.push_back(q.gdot_loc / gdot);
+    }
+    g.series.push_back(sc);
+    PlotSeries env;
+    env.label = "V = 2 a gdot: (9/8)(a/s)(3a/s)^(1/2)";
+    for (double s = 1e-4; s <= 1.0; s *= 1.5) {
+      env.x.push_back(s);
+      env.y.push_back((9.0 / 8.0) * (2.0 / s) * std::sqrt(3.0 * 0.5 / (2.0 * s)));
+    }
+    g.series.push_back(env);
+    write_svg_plot((fs::path(dir) / "gap_shear_rates.svg").string(), g);
+  }
+}
+
 void write_run_outputs(const std::string& dir, const Simulation& sim, const RunResult& res) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -287,16 +325,7 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   }
   write_file((fs::path(dir) / "timeseries.csv").string(), ts.str());
 
-  std::ostringstream gs;
-  gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = "
-        "(9/8)(|n.v|/s) "
-        "sqrt(3a'/(2s)); nominal gdot = "
-     << fmt::format("{:.10g}", d.gdot) << "\n";
-  gs << "s,v_n,gdot_loc,gdot_loc_over_gdot\n";
-  for (const GapSample& g : res.gap_samples)
-    gs << fmt::format("{:.8e},{:.8e},{:.8e},{:.8e}\n", g.s, g.v_n, g.gdot_loc,
-                      d.gdot > 0 ? g.gdot_loc / d.gdot : 0.0);
-  write_file((fs::path(dir) / "gap_samples.csv").string(), gs.str());
+  write_gap_samples(dir, res.gap_samples, d.gdot);
   const VelocityProfile& vp = res.profile;
   if (!vp.z.empty()) {
     std::ostringstream vs;
@@ -339,30 +368,6 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   }
   p.series.push_back(ser);
   write_svg_plot((fs::path(dir) / "eta_r_vs_strain.svg").string(), p);
-  if (!res.gap_samples.empty() && d.gdot > 0) {
-    PlotSpec g;
-    g.title = "local gap shear rate (seed Fig. 2)";
-    g.xlabel = "gap s / a";
-    g.ylabel = "gdot_loc / gdot";
-    g.log_x = g.log_y = true;
-    PlotSeries sc;
-    sc.label = "lubricated pairs";
-    sc.line = false;
-    sc.markers = true;
-    for (const GapSample& q : res.gap_samples) {
-      sc.x.push_back(q.s);
-      sc.y.push_back(q.gdot_loc / d.gdot);
-    }
-    g.series.push_back(sc);
-    PlotSeries env;
-    env.label = "V = 2 a gdot: (9/8)(a/s)(3a/s)^(1/2)";
-    for (double s = 1e-4; s <= 1.0; s *= 1.5) {
-      env.x.push_back(s);
-      env.y.push_back((9.0 / 8.0) * (2.0 / s) * std::sqrt(3.0 * 0.5 / (2.0 * s)));
-    }
-    g.series.push_back(env);
-    write_svg_plot((fs::path(dir) / "gap_shear_rates.svg").string(), g);
-  }
 }
 
 }  // namespace sphlub

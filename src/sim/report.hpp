@@ -34,4 +34,8 @@ std::string forces_csv(Simulation& sim);
 // Writes summary.json, timeseries.csv, gap_samples.csv, scene.toml and SVG plots into `dir`.
 void write_run_outputs(const std::string& dir, const Simulation& sim, const RunResult& res);
 
+// Writes gap_samples.csv and (if there are samples) gap_shear_rates.svg into `dir`: the local gap
+// shear rates against the gap, normalised by the nominal `gdot` (seed Fig. 2).
+void write_gap_samples(const std::string& dir, const std::vector<GapSample>& samples, double gdot);
+
 }  // namespace sphlub

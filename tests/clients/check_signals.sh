@@ -11,7 +11,7 @@ WORK=$2
 PY=/usr/bin/python3
 rm -rf "$WORK"
 mkdir -p "$WORK"
-ARGS=(run ld_default --set run.strain=50 --set output.trajectory_every=50 --quiet)
+ARGS=(run ld_thinning --set run.strain=50 --set output.trajectory_every=50 --quiet)
 fail() { echo "FAIL: $*"; exit 1; }
 
 "$SPHLUB" "${ARGS[@]}" --out "$WORK/term" > "$WORK/term.out" 2>&1 &

@@ -1,0 +1,347 @@
+// Validation cases of sheared SPH suspensions (issue 5; physics.md 2.5-2.7, 4.3-4.5): the
+// embedded `sph_suspension` scene (spheres of boundary particles in the SPH solvent, plane
+// Couette between particle walls, lubrication correction, repulsion, the splitting integrator)
+// with the volume fraction, seed, box, shear rate and particle Reynolds number set per run.
+// eta_r is the wall-stress viscosity over eta0 times the fluid's bulk shear rate (wall slip
+// removed), block-averaged after the transient strain.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/constants.hpp"
+#include "io/scene.hpp"
+#include "io/svg_plot.hpp"
+#include "sim/fluid_run.hpp"
+#include "sim/report.hpp"
+#include "sim/simulation.hpp"
+#include "validation/cases.hpp"
+
+namespace sphlub {
+
+namespace {
+
+// One sheared SPH suspension. Units a, eta0, F0: gdot = gdot* / (6 pi). The fluid density is
+// set so that the particle Reynolds number rho gdot a^2 / eta0 is re_p at every shear rate, so
+// that runs at different gdot* differ only in the repulsion's strength relative to the flow.
+struct SphShear {
+  double lx = 8.0, ly = 8.0, lz = 8.0;
+  double phi = 0.3;
+  long seed = 5;
+  double gdot_star = 11.3;  // a tenth of the seed's gdot*_max (113; Decision 2)
+  double re_p = 0.1;
+  int a_over_dx = 4;
+  double strain = 3.0, transient = 1.0;
+};
+
+std::vector<std::string> sph_overrides(const SphShear& s) {
+  const double gdot = s.gdot_star / (6.0 * kPi);
+  return {fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", s.lx, s.ly, s.lz),
+          fmt::format("spheres.phi={:.17g}", s.phi),
+          fmt::format("spheres.seed={}", s.seed),
+          fmt::format("walls.gdot_star={:.17g}", s.gdot_star),
+          fmt::format("fluid.density={:.17g}", s.re_p / gdot),
+          fmt::format("fluid.dx={:.17g}", 1.0 / s.a_over_dx),
+          fmt::format("run.strain={:.17g}", s.strain),
+          fmt::format("run.transient_strain={:.17g}", s.transient),
+          "output.progress_interval=30"};
+}
+
+std::string tag_of(const SphShear& s) {
+  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}", s.phi,
+                     s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain);
+}
+
+struct SphShearResult {
+  FluidRunResult r;
+  double phi = 0.0;  // the packing's volume fraction (N (4/3) pi a^3 / (L_x L_y L_z))
+  long spheres = 0, particles = 0, steps = 0;
+  double seconds = 0.0;
+  double density_dev = 0.0;
+};
+
+// Runs (or returns the earlier result of the same run in this process: mild_thickening shares
+// its gdot* = 11.3 point with concentrated_viscosity). Progress lines go to stderr.
+const SphShearResult& run_sph_shear(const std::string& name, const SphShear& spec,
+                                    const std::string& out_dir) {
+  static std::map<std::string, SphShearResult> done;
+  const std::string tag = tag_of(spec);
+  auto it = done.find(tag);
+  if (it != done.end()) return it->second;
+  const Scene sc = load_scene("sph_suspension", sph_overrides(spec));
+  const auto t0 = std::chrono::steady_clock::now();
+  FluidRun run(sc);
+  std::cerr << fmt::format("  {}: {} spheres, {} particles, {} steps\n", tag,
+                           run.derived().n_spheres,
+                           run.derived().n_fluid + run.derived().n_wall + run.derived().n_boundary,
+                           run.derived().steps);
+  SphShearResult out;
+  out.r = run.run(&std::cerr);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.spheres = run.derived().n_spheres;
+  out.particles = run.derived().n_fluid + run.derived().n_wall + run.derived().n_boundary;
+  out.steps = run.step_count();
+  out.phi = static_cast<double>(out.spheres) * 4.0 / 3.0 * kPi / (spec.lx * spec.ly * spec.lz);
+  out.density_dev = out.r.density_dev_max;
+  if (!out_dir.empty()) write_fluid_outputs(out_dir + "/" + name + "/" + tag, run, out.r);
+  return done.emplace(tag, std::move(out)).first->second;
+}
+
+// The same packing (box, phi, seed, minimum gap of the sph_suspension scene) in lubrication
+// dynamics (the ld_thinning scene's model: full Ball-Melrose lubrication with walls, repulsion
+// tau^-1 = 1e-3 a) with a Newtonian solvent, at the same gdot* and strain.
+RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std::string& out_dir) {
+  const Scene sph = load_scene("sph_suspension");
+  const Scene sc = load_scene(
+      "ld_thinning",
+      {fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", spec.lx, spec.ly, spec.lz),
+       fmt::format("spheres.phi={:.17g}", spec.phi), fmt::format("spheres.seed={}", spec.seed),
+       fmt::format("spheres.min_gap={:.17g}", sph.spheres.min_gap),
+       fmt::format("walls.gdot_star={:.17g}", spec.gdot_star), "solvent.rheology=newtonian",
+       fmt::format("run.strain={:.17g}", spec.strain),
+       fmt::format("run.transient_strain={:.17g}", spec.transient), "output.progress=false"});
+  Simulation sim(sc);
+  RunResult r = sim.run(nullptr);
+  if (!out_dir.empty()) write_run_outputs(out_dir + "/" + name + "/ld_" + tag_of(spec), sim, r);
+  return r;
+}
+
+double krieger_dougherty(double phi) { return std::pow(1.0 - phi / 0.63, -2.5 * 0.63); }
+double zarraga_fit(double phi) { return std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0); }
+
+std::string run_detail(const SphShear& s, const SphShearResult& x) {
+  return fmt::format(
+      "{} spheres, phi {:.4f}, box {:g}x{:g}x{:g} a, a/dx {}, gdot* {:g}, Re_p {:g}, strain {:g} "
+      "(transient {:g}), {} samples; gdot_eff/gdot {:.3f}; min gap {:.2e} a; max |rho/rho0-1| "
+      "{:.3f}",
+      x.spheres, x.phi, s.lx, s.ly, s.lz, s.a_over_dx, s.gdot_star, s.re_p, s.strain, s.transient,
+      x.r.samples_averaged, x.r.gdot_eff / (s.gdot_star / (6.0 * kPi)), x.r.min_gap,
+      x.density_dev);
+}
+
+CaseResult costed_run(CaseResult c, const SphShearResult& x) {
+  return costed(std::move(c), x.seconds, x.particles, x.steps);
+}
+
+void write_plot(const std::string& out_dir, const std::string& name, const std::string& file,
+                const PlotSpec& plot) {
+  if (out_dir.empty()) return;
+  std::filesystem::create_directories(out_dir + "/" + name);
+  write_svg_plot(out_dir + "/" + name + "/" + file, plot);
+}
+
+}  // namespace
+
+// Dilute suspensions (physics.md 4.3): eta_r at phi = 0.05 and 0.1 over several packings, in a
+// gap of 10 a; the intrinsic viscosity from eta_r = 1 + [eta] phi + 5.2 phi^2 (the O(phi^2)
+// term of Batchelor & Green for simple shear taken as known), per run [eta] = (eta_r - 1 -
+// 5.2 phi^2) / phi, averaged with weights 1/err^2; checked against Einstein's 2.5 +- 0.5.
+std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out_dir) {
+  const std::string name = "dilute_viscosity";
+  std::vector<CaseResult> rows;
+  std::vector<SphShear> specs;
+  const std::vector<double> phis = quick ? std::vector<double>{0.1} : std::vector<double>{0.05, 0.1};
+  const std::vector<long> seeds = quick ? std::vector<long>{1} : std::vector<long>{1, 2};
+  for (double phi : phis)
+    for (long seed : seeds) {
+      SphShear s;
+      s.lz = 10.0;
+      s.phi = phi;
+      s.seed = seed;
+      s.strain = quick ? 1.5 : 2.5;
+      s.transient = 0.5;
+      specs.push_back(s);
+    }
+  double sw = 0.0, swy = 0.0;
+  std::vector<double> ys;
+  PlotSpec plot;
+  plot.title = "SPH suspension, dilute: eta_r(phi), a/dx = 4, gap 10 a, Re_p = 0.1";
+  plot.xlabel = "phi";
+  plot.ylabel = "eta_r";
+  PlotSeries sim_s, ein, bg;
+  sim_s.label = "sphlub SPH (wall stress / eta0 gdot_eff)";
+  sim_s.markers = true;
+  sim_s.line = false;
+  ein.label = "Einstein 1 + 2.5 phi";
+  bg.label = "1 + 2.5 phi + 5.2 phi^2 (Batchelor & Green, simple shear)";
+  for (const SphShear& s : specs) {
+    const SphShearResult& x = run_sph_shear(name, s, out_dir);
+    const double y = (x.r.eta_r - 1.0 - 5.2 * x.phi * x.phi) / x.phi;
+    const double e = std::max(x.r.eta_r_err, 1e-6) / x.phi;
+    sw += 1.0 / (e * e);
+    swy += y / (e * e);
+    ys.push_back(y);
+    rows.push_back(costed_run(
+        report(name,
+               fmt::format("phi={:.3f} seed {}: eta_r {:.3f}+-{:.3f}", x.phi, s.seed, x.r.eta_r,
+                           x.r.eta_r_err),
+               x.r.eta_r, 1.0 + 2.5 * x.phi + 5.2 * x.phi * x.phi,
+               fmt::format("reference 1 + 2.5 phi + 5.2 phi^2; [eta] of this run {:.2f}; {}", y,
+                           run_detail(s, x))),
+        x));
+    sim_s.x.push_back(x.phi);
+    sim_s.y.push_back(x.r.eta_r);
+    sim_s.yerr.push_back(x.r.eta_r_err);
+  }
+  const double mean = swy / sw;
+  // the error of the mean: the weighted one, or the scatter of the runs if that is larger
+  double scatter = 0.0;
+  for (double y : ys) scatter += (y - mean) * (y - mean);
+  const double err = std::max(std::sqrt(1.0 / sw),
+                              ys.size() > 1 ? std::sqrt(scatter / (ys.size() - 1) / ys.size()) : 0.0);
+  rows.push_back(check_abs(name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", mean, err),
+                           mean, 2.5, 0.5,
+                           fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));
+  for (double phi = 0.0; phi <= 0.12; phi += 0.01) {
+    ein.x.push_back(phi);
+    ein.y.push_back(1.0 + 2.5 * phi);
+    bg.x.push_back(phi);
+    bg.y.push_back(1.0 + 2.5 * phi + 5.2 * phi * phi);
+  }
+  plot.series = {sim_s, ein, bg};
+  write_plot(out_dir, name, "eta_r_dilute.svg", plot);
+  return rows;
+}
+
+// Concentrated suspensions (physics.md 4.3-4.4): Newtonian eta_r at phi = 0.2, 0.3, 0.4 between
+// 0.8 x Krieger-Dougherty (phi_m = 0.63) and 1.25 x the Zarraga et al. fit; the lubrication-
+// dynamics result of the same packings reported beside it.
+std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::string& out_dir) {
+  const std::string name = "concentrated_viscosity";
+  std::vector<CaseResult> rows;
+  const std::vector<double> phis =
+      quick ? std::vector<double>{0.3} : std::vector<double>{0.2, 0.3, 0.4};
+  PlotSpec plot;
+  plot.title = "SPH suspension, Newtonian eta_r(phi): box 8 a, a/dx = 4, gdot* = 11.3, Re_p = 0.1";
+  plot.xlabel = "phi";
+  plot.ylabel = "eta_r";
+  PlotSeries sim_s, ld_s, kd, kd08, zh, zh125;
+  sim_s.label = "sphlub SPH suspension";
+  sim_s.markers = true;
+  ld_s.label = "sphlub lubrication dynamics, same packings";
+  ld_s.markers = true;
+  kd.label = "Krieger-Dougherty phi_m = 0.63";
+  kd08.label = "0.8 x Krieger-Dougherty (lower bound)";
+  zh.label = "Zarraga et al. 2000 fit";
+  zh125.label = "1.25 x Zarraga fit (upper bound)";
+  for (double phi : phis) {
+    SphShear s;
+    s.phi = phi;
+    if (quick) s.strain = 2.0;
+    const SphShearResult& x = run_sph_shear(name, s, out_dir);
+    const double lo = 0.8 * krieger_dougherty(x.phi), hi = 1.25 * zarraga_fit(x.phi);
+    const double e = x.r.eta_r;
+    CaseResult c = check_true(
+        name,
+        fmt::format("phi={:.3f}: eta_r {:.3f}+-{:.3f} in [0.8 KD, 1.25 Zarraga]", x.phi, e,
+                    x.r.eta_r_err),
+        e >= lo && e <= hi,
+        fmt::format("band [{:.3f}, {:.3f}]; {}", lo, hi, run_detail(s, x)));
+    c.value = e;
+    c.reference = 0.5 * (lo + hi);
+    c.tolerance = 0.5 * (hi - lo);
+    rows.push_back(costed_run(c, x));
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult ld = run_ld_beside(name, s, out_dir);
+    const double ld_secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rows.push_back(costed(
+        report(name,
+               fmt::format("phi={:.3f}: lubrication dynamics eta_r {:.3f}+-{:.3f} / SPH", x.phi,
+                           ld.eta_r, ld.eta_r_err),
+               ld.eta_r / e, 1.0,
+               "same packing, ld_thinning model (full Ball-Melrose, walls, tau^-1 = 1e-3 a), "
+               "Newtonian"),
+        ld_secs, x.spheres, ld.steps));
+    sim_s.x.push_back(x.phi);
+    sim_s.y.push_back(e);
+    sim_s.yerr.push_back(x.r.eta_r_err);
+    ld_s.x.push_back(x.phi);
+    ld_s.y.push_back(ld.eta_r);
+    ld_s.yerr.push_back(ld.eta_r_err);
+  }
+  for (double phi = 0.0; phi <= 0.45; phi += 0.01) {
+    for (auto [series, f] :
+         {std::pair{&kd, 1.0}, std::pair{&kd08, 0.8}}) {
+      series->x.push_back(phi);
+      series->y.push_back(f * krieger_dougherty(phi));
+    }
+    for (auto [series, f] : {std::pair{&zh, 1.0}, std::pair{&zh125, 1.25}}) {
+      series->x.push_back(phi);
+      series->y.push_back(f * zarraga_fit(phi));
+    }
+  }
+  plot.series = {sim_s, ld_s, kd, kd08, zh, zh125};
+  write_plot(out_dir, name, "eta_r_vs_phi.svg", plot);
+  return rows;
+}
+
+// Newtonian "mild shear thickening" (physics.md 4.5): eta_r at phi = 0.4 for gdot* = 1.13,
+// 11.3 and 113 (two decades up to the seed's gdot*_max, Decision 2; the particle Reynolds number
+// held at 0.1): non-decreasing within the error bars (each step may fall by at most the sum of
+// the two standard errors); the slope d eta_r / d log10 gdot* over the mean eta_r reported.
+std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_dir) {
+  const std::string name = "mild_thickening";
+  std::vector<CaseResult> rows;
+  const std::vector<double> rates =
+      quick ? std::vector<double>{1.13, 113.0} : std::vector<double>{1.13, 11.3, 113.0};
+  std::vector<double> lg, eta, err;
+  PlotSpec plot;
+  plot.title = "SPH suspension, Newtonian, phi = 0.4: eta_r(gdot*), box 8 a, a/dx = 4";
+  plot.xlabel = "gdot* = 6 pi eta0 a^2 gdot / F0";
+  plot.ylabel = "eta_r";
+  plot.log_x = true;
+  PlotSeries sim_s;
+  sim_s.label = "sphlub SPH suspension";
+  sim_s.markers = true;
+  for (double g : rates) {
+    SphShear s;
+    s.phi = 0.4;
+    s.gdot_star = g;
+    if (quick) s.strain = 2.0;
+    const SphShearResult& x = run_sph_shear(name, s, out_dir);
+    rows.push_back(costed_run(
+        report(name, fmt::format("gdot*={:g}: eta_r {:.3f}+-{:.3f}", g, x.r.eta_r, x.r.eta_r_err),
+               x.r.eta_r, krieger_dougherty(x.phi),
+               fmt::format("reference Krieger-Dougherty; {}", run_detail(s, x))),
+        x));
+    lg.push_back(std::log10(g));
+    eta.push_back(x.r.eta_r);
+    err.push_back(x.r.eta_r_err);
+    sim_s.x.push_back(g);
+    sim_s.y.push_back(x.r.eta_r);
+    sim_s.yerr.push_back(x.r.eta_r_err);
+  }
+  bool mono = true;
+  double worst = 0.0;
+  for (std::size_t k = 1; k < eta.size(); ++k) {
+    const double drop = (eta[k - 1] - eta[k]) / (err[k - 1] + err[k]);
+    worst = std::max(worst, drop);
+    mono = mono && eta[k] >= eta[k - 1] - (err[k - 1] + err[k]);
+  }
+  rows.push_back(check_true(
+      name, "eta_r non-decreasing in gdot* within error bars", mono,
+      fmt::format("largest fall between neighbours {:.2f} (sum of the two errors)", worst)));
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  const double n = static_cast<double>(lg.size());
+  for (std::size_t k = 0; k < lg.size(); ++k) {
+    sx += lg[k];
+    sy += eta[k];
+    sxx += lg[k] * lg[k];
+    sxy += lg[k] * eta[k];
+  }
+  const double slope = (sxy - sx * sy / n) / (sxx - sx * sx / n);
+  rows.push_back(report(name, "slope per decade d eta_r / d log10 gdot* over mean eta_r",
+                        slope / (sy / n), 0.2,
+                        "physics.md 4.5: of order 10-30 % per decade (order of magnitude only)"));
+  plot.series = {sim_s};
+  write_plot(out_dir, name, "eta_r_vs_gdot.svg", plot);
+  return rows;
+}
+
+}  // namespace sphlub
