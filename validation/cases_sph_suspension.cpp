@@ -255,8 +255,10 @@ std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::strin
                fmt::format("phi={:.3f}: lubrication dynamics eta_r {:.3f}+-{:.3f} / SPH", x.phi,
                            ld.eta_r, ld.eta_r_err),
                ld.eta_r / e, 1.0,
-               "same packing, ld_thinning model (full Ball-Melrose, walls, tau^-1 = 1e-3 a), "
-               "Newtonian"),
+               fmt::format("same packing, ld_thinning model (full Ball-Melrose, walls, tau^-1 = "
+                           "1e-3 a), Newtonian; LD gdot_eff/gdot {:.3g} (lubrication dynamics "
+                           "has no far-field drag: a dilute packing does not follow the shear)",
+                           ld.gdot_eff / (s.gdot_star / (6.0 * kPi)))),
         ld_secs, x.spheres, ld.steps));
     sim_s.x.push_back(x.phi);
     sim_s.y.push_back(e);

@@ -716,6 +716,8 @@ std::string FluidRun::describe_json() const {
 
 void write_fluid_outputs(const std::string& dir, const FluidRun& run, const FluidRunResult& res) {
   namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);  // a failure shows as the first file's write error
   const FluidDerived& d = run.derived();
   const auto path = [&](const char* f) { return (fs::path(dir) / f).string(); };
   const double n_part = static_cast<double>(d.n_fluid + d.n_wall);
