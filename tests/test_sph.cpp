@@ -255,6 +255,72 @@ TEST(Sph, FluidNeighborsMatchBruteForcePairs) {
   check(c.box, c.s.x, 4 * dx, 0.3 * dx);
 }
 
+// partition_rows: the rows of kept slots list their kept neighbours first and the others after
+// the split, each part in the build's order; the other rows are untouched; no pair is lost.
+TEST(Sph, FluidNeighborsPartitionRows) {
+  const double dx = 0.25;
+  const Channel c = channel(12, dx, 0.2, 24);
+  FluidNeighbors nb(4 * dx, 0.3 * dx);
+  std::vector<double> y(4 * c.s.x.size());
+  nb.update(c.box, c.s.x, y.data(), 4, true);
+  const std::vector<std::uint32_t> before = nb.entries();
+  std::vector<std::uint8_t> keep(nb.size());
+  for (std::size_t q = 0; q < nb.size(); ++q) keep[q] = c.s.wall[nb.order()[q]] < 0;
+  std::vector<std::int64_t> split;
+  nb.partition_rows(keep.data(), split);
+  ASSERT_EQ(split.size(), nb.size());
+  const auto& off = nb.offsets();
+  long kept = 0, moved = 0;
+  for (std::size_t q = 0; q < nb.size(); ++q) {
+    std::vector<std::uint32_t> want_head, want_tail;
+    for (std::int64_t k = off[q]; k < off[q + 1]; ++k) {
+      const bool in = keep[q] && keep[FluidNeighbors::slot(before[k])];
+      (in ? want_head : want_tail).push_back(before[k]);
+    }
+    ASSERT_EQ(split[q], off[q] + static_cast<std::int64_t>(want_head.size()));
+    EXPECT_TRUE(std::equal(want_head.begin(), want_head.end(), nb.entries().begin() + off[q]));
+    EXPECT_TRUE(std::equal(want_tail.begin(), want_tail.end(), nb.entries().begin() + split[q]));
+    kept += static_cast<long>(want_head.size());
+    if (keep[q]) moved += static_cast<long>(want_tail.size());
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(moved, 0);  // fluid rows with wall neighbours: something was reordered
+}
+
+// The row partition of a state with rigid particles follows a change of the particles' kinds
+// without a list rebuild (the top wall's particles taken as fluid, as a wall, as fluid again: a
+// stale partition would send their pairs with fluid particles through the SIMD pass as fluid
+// pairs); forces against the oracle each time.
+TEST(Sph, FluidWallKindsChangeWithoutRebuild) {
+  const double dx = 0.25;
+  const QuinticSpline k(4 * dx / 3.0);
+  Channel c = channel(12, dx, 0.2, 62);
+  SphFluid fluid(c.fp, k, c.box, dx);
+  const std::vector<int> walls = c.s.wall;
+  std::vector<int> top_fluid = walls;
+  for (int& w : top_fluid)
+    if (w == 1) w = -1;
+  const std::vector<int>& bottom_only = top_fluid;
+  std::vector<Vec3> acc;
+  for (const std::vector<int>* kinds : {&bottom_only, &walls, &bottom_only}) {
+    c.s.wall = *kinds;
+    fluid.accelerations(c.s, acc);
+    const std::vector<double> d = brute_number_density(c.box, c.s.x, k);
+    std::vector<double> p(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i) p[i] = c.fp.eos.pressure(c.fp.mass * d[i]);
+    Vec3 wf[2];
+    const auto f =
+        brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, d, p, c.fp.eta, c.fp.zeta, false,
+                                c.fp.wall_z, c.fp.wall_speed, c.fp.beta_max, wf);
+    std::vector<Vec3> ref(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i)
+      ref[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.body_force);
+    EXPECT_LT(max_rel(acc, ref), 1e-12);
+    EXPECT_LT((c.s.wall_force[0] - wf[0]).norm(), 1e-12 * (wf[0].norm() + 1.0));
+  }
+  EXPECT_EQ(fluid.neighbor_builds(), 1u);
+}
+
 // Density, pressure and accelerations of SphFluid (SIMD passes) against the oracle, tightly;
 // then after moving the particles without a rebuild (positions through the stored images, some
 // particles wrapped across the box meanwhile).

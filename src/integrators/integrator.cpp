@@ -1,6 +1,7 @@
 #include "integrators/integrator.hpp"
 
 #include <fmt/format.h>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -10,6 +11,15 @@
 namespace sphlub {
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Adds the seconds since t to acc and restarts t.
+void lap(Clock::time_point& t, double& acc) {
+  const Clock::time_point now = Clock::now();
+  acc += std::chrono::duration<double>(now - t).count();
+  t = now;
+}
 
 double sq_norm(const std::vector<Vec3>& a) {
   double s = 0.0;
@@ -104,7 +114,11 @@ void Integrator::evaluate_all(const Geometry& geo, const Spheres& s, ForceField&
 
 StepStats Integrator::step(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
                            double dt) {
-  if (ff.components.size() != ff.effects.size()) evaluate_all(geo, s, ff, nl.pairs());
+  if (ff.components.size() != ff.effects.size()) {
+    Clock::time_point t = Clock::now();
+    evaluate_all(geo, s, ff, nl.pairs());
+    lap(t, timings_.explicit_forces);
+  }
   StepStats st = p_.type == "explicit" ? step_explicit(geo, s, ff, nl, dt)
                                        : step_splitting(geo, s, ff, nl, dt);
   check_state(geo, s);
@@ -286,6 +300,7 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
   //   positions. A sub-step whose post-sweep velocities would close a gap by more than
   //   gap_fraction() is redone with the h they allow.
   StepStats st;
+  Clock::time_point clk = Clock::now();
   const std::size_t n = s.size();
   std::vector<std::size_t> cons;
   for (std::size_t k = 0; k < ff.effects.size(); ++k)
@@ -302,6 +317,7 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       (cons_now_.size() != ff.effects.size() || cons_now_[cons.front()].force.size() != n)) {
     eval_cons();
   }
+  lap(clk, timings_.explicit_forces);
   std::vector<ForceComponent> mean(ff.effects.size());
   for (std::size_t k = 0; k < ff.effects.size(); ++k) {
     mean[k].name = std::string(ff.effects[k]->type());
@@ -340,7 +356,9 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       w_start_ = s.omega;
       // each retry shrinks h by at least 10 %, down to h_floor at most: the loop ends
       for (;;) {
+        lap(clk, timings_.substeps);
         implicit_update(geo, s, ff, h, st);
+        lap(clk, timings_.sweeps);
         const double h_ok = drift_limit(s);
         if (h <= h_ok || h <= h_floor) break;
         s.v = v_start_;
@@ -368,14 +386,18 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
   }
   st.substeps = nsub;
   for (std::size_t k = 0; k < ff.effects.size(); ++k) ff.components[k] = std::move(mean[k]);
+  lap(clk, timings_.substeps);
   nl.update(geo.box, s.x);
+  lap(clk, timings_.neighbors);
   return st;
 }
 
 StepStats Integrator::step_explicit(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
                                     double dt) {
   StepStats st;
+  Clock::time_point clk = Clock::now();
   evaluate_all(geo, s, ff, nl.pairs());
+  lap(clk, timings_.explicit_forces);
   for (std::size_t i = 0; i < s.size(); ++i) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (const ForceComponent& c : ff.components) {
@@ -386,7 +408,9 @@ StepStats Integrator::step_explicit(const Geometry& geo, Spheres& s, ForceField&
     s.omega[i] += (dt / s.inertia[i]) * t;
   }
   drift(geo, s, dt);
+  lap(clk, timings_.substeps);
   nl.update(geo.box, s.x);
+  lap(clk, timings_.neighbors);
   return st;
 }
 

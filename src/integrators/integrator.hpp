@@ -97,6 +97,16 @@ class Integrator {
   // Advances one step of dt. nl is updated (and rebuilt if needed) after the positions move.
   StepStats step(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl, double dt);
 
+  // Wall seconds (steady_clock) spent so far per part of step(): the conservative (explicit)
+  // forces at the step's start (e.g. the SPH force held by SphCoupling, repulsion); the implicit
+  // sweeps (adaptive runs with the kicks between sweeps, retries included); the rest of the
+  // sub-steps (contacts and step limits, drift, the conservative forces at the new positions);
+  // the neighbour list update at the end.
+  struct Timings {
+    double explicit_forces = 0.0, sweeps = 0.0, substeps = 0.0, neighbors = 0.0;
+  };
+  const Timings& timings() const { return timings_; }
+
  private:
   StepStats step_splitting(const Geometry& geo, Spheres& s, ForceField& ff, VerletList& nl,
                            double dt);
@@ -127,6 +137,7 @@ class Integrator {
   std::vector<ContactGeom> contacts_;
   double energy_gain_ = -1.0;          // largest relative KE change of one pairwise pass
   std::vector<Vec3> kick_f_, kick_t_;  // conservative force and torque held over a sub-step
+  Timings timings_;
 };
 
 }  // namespace sphlub

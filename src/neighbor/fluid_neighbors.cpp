@@ -274,6 +274,35 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
   ++builds_;
 }
 
+void FluidNeighbors::partition_rows(const std::uint8_t* keep, std::vector<std::int64_t>& split) {
+  const std::int64_t n = static_cast<std::int64_t>(order_.size());
+  split.resize(order_.size());
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> rest;  // the entries that go after the split, per row
+#pragma omp for schedule(static)
+    for (std::int64_t s = 0; s < n; ++s) {
+      const std::int64_t b = offsets_[s], e = offsets_[s + 1];
+      if (!keep[s]) {
+        split[s] = b;
+        continue;
+      }
+      rest.clear();
+      std::int64_t w = b;
+      for (std::int64_t k = b; k < e; ++k) {
+        const std::uint32_t v = entries_[k];
+        if (keep[slot(v)]) {
+          entries_[w++] = v;
+        } else {
+          rest.push_back(v);
+        }
+      }
+      split[s] = w;
+      std::copy(rest.begin(), rest.end(), entries_.begin() + w);
+    }
+  }
+}
+
 std::size_t FluidNeighbors::memory_bytes() const {
   return sizeof(*this) + order_.capacity() * sizeof(std::int32_t) +
          offsets_.capacity() * sizeof(std::int64_t) + entries_.capacity() * sizeof(std::uint32_t) +

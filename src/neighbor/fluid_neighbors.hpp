@@ -6,7 +6,8 @@
 //     arrays keep their order; only the fluid's internal scratch lives in slot order.
 //   * Rows. Row s lists every slot t > s whose minimum-image distance was below r_c + skin at the
 //     build (each pair once). Rows are contiguous in entries() from offsets()[s] to
-//     offsets()[s + 1]; within a row the slots increase, cell by cell.
+//     offsets()[s + 1]; within a row the slots increase, cell by cell, until partition_rows()
+//     reorders them.
 //   * Entries. An entry packs the slot t (low 26 bits) and the periodic image of the pair (high 6
 //     bits: n_k + 1 in {0, 1, 2} per direction, n_k = the number of box lengths that the build's
 //     minimum image subtracted from y_s - y_t). shift(code) gives the vector -n L to add, so
@@ -61,6 +62,13 @@ class FluidNeighbors {
   static std::uint32_t code(std::uint32_t e) { return e >> kSlotBits; }
   // Image shifts indexed by code: shifts()[4 c + k] for direction k (entry 3 is 0), 64 codes.
   const double* shifts() const { return shift_.data(); }
+
+  // Stable partition of the rows by a per-slot flag: each row s with keep[s] != 0 is reordered
+  // so that its entries t with keep[t] != 0 come first, both parts in their previous order, and
+  // split[s] (resized to size()) is the end of that first part; a row with keep[s] == 0 is left
+  // as it is, with split[s] = offsets()[s]. Pairs and images are unchanged; the result does
+  // not depend on the thread count. Lasts until the next rebuild.
+  void partition_rows(const std::uint8_t* keep, std::vector<std::int64_t>& split);
 
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }

@@ -323,9 +323,18 @@ void FluidRun::advance(double dt) {
     acc += std::chrono::duration<double>(t1 - t0).count();
     t0 = t1;
   };
+  // the fluid's own pass timers, added as they advance over fn()
+  auto fluid_parts = [&](auto& sph, auto&& fn) {
+    const FluidPassTimes a = sph.pass_times();
+    fn();
+    const FluidPassTimes& b = sph.pass_times();
+    timings_.fluid_neighbors += b.neighbors - a.neighbors;
+    timings_.fluid_density += b.density - a.density;
+    timings_.fluid_forces += b.forces - a.forces;
+  };
   clock::time_point t = clock::now();
   if (sp_.size() == 0) {
-    solver_->visit([&](auto& sph) { sph.step(s_, acc_, dt); });
+    solver_->visit([&](auto& sph) { fluid_parts(sph, [&] { sph.step(s_, acc_, dt); }); });
     lap(t, timings_.fluid);
     return;
   }
@@ -339,13 +348,18 @@ void FluidRun::advance(double dt) {
   } else {
     coupling_->set(s_.body_force, s_.body_torque);
     integ_->refresh_conservative();
+    const Integrator::Timings a = integ_->timings();
     last_stats_ = integ_->step(geo_, sp_, ff_, *snl_, dt);
+    const Integrator::Timings& b = integ_->timings();
+    timings_.sphere_sweeps += b.sweeps - a.sweeps;
+    timings_.sphere_substeps += b.substeps - a.substeps;
+    timings_.sphere_neighbors += b.neighbors - a.neighbors;
   }
   lap(t, timings_.spheres);
   place_boundary();
   lap(t, timings_.coupling);
   solver_->visit([&](auto& sph) {
-    sph.accelerations(s_, acc_);
+    fluid_parts(sph, [&] { sph.accelerations(s_, acc_); });
     sph.kick(s_, acc_, dt);
   });
   lap(t, timings_.fluid);

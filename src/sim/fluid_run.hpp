@@ -107,8 +107,16 @@ class FluidRun {
   // Wall seconds spent per part of the step so far: the fluid (neighbour list, density, forces,
   // kicks and drift), the spheres (the splitting integrator: SPH kick, lubrication sweeps,
   // repulsion sub-steps, their neighbour list) and the coupling (placing boundary particles).
+  // The parts of fluid: fluid_neighbors (list check or rebuild), fluid_density (density pass,
+  // EOS), fluid_forces (force pass, sphere sums); the kicks and drift are the rest. The parts of
+  // spheres (Integrator::Timings): sphere_sweeps (lubrication sweeps with the kicks between
+  // them), sphere_substeps (repulsion sub-steps: contacts, step limits, drift, forces at the
+  // new positions), sphere_neighbors (their neighbour list); the rest (the SPH force handed
+  // over, the explicit forces at the step's start, checks) is the SPH kick / explicit part.
   struct Timings {
     double fluid = 0.0, spheres = 0.0, coupling = 0.0;
+    double fluid_neighbors = 0.0, fluid_density = 0.0, fluid_forces = 0.0;
+    double sphere_sweeps = 0.0, sphere_substeps = 0.0, sphere_neighbors = 0.0;
   };
   const Timings& timings() const { return timings_; }
   // the rigid spheres (scene coordinates) of a suspension; empty for a fluid alone

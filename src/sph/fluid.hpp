@@ -24,10 +24,15 @@
 // into its own buffer (the half list writes to both particles of a pair), and the buffers are
 // summed per particle in thread order. The result is bitwise repeatable for a fixed thread count;
 // other thread counts differ by the order of the sums only (round-off). The built-in kernels
-// (QuinticSpline, WendlandC2) take the SIMD passes of fluid_pairs.hpp; other kernels, and the
-// force pass of a state with wall particles, a scalar loop with the same formulas.
+// (QuinticSpline, WendlandC2) take the SIMD passes of fluid_pairs.hpp; other kernels a scalar
+// loop with the same formulas. In a state with rigid (wall or sphere boundary) particles, each
+// row of a fluid particle is partitioned after a list build so that its fluid neighbours come
+// first (FluidNeighbors::partition_rows): the force pass takes that part in SIMD and the rest
+// (fluid-rigid pairs, and the rows of rigid particles) in the scalar loop that knows the
+// boundary conditions. The density pass takes whole rows in any case.
 #pragma once
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -111,6 +116,13 @@ struct FluidState {
   bool is_rigid(std::size_t i) const { return is_wall(i) || is_sphere(i); }
 };
 
+// Wall seconds (steady_clock) spent so far in the parts of SphFluid::accelerations: the
+// neighbour list check or rebuild (with the row partition), the density pass (with the EOS and
+// the packing), the force pass (with the per-sphere sums).
+struct FluidPassTimes {
+  double neighbors = 0.0, density = 0.0, forces = 0.0;
+};
+
 // The time-step limits of Morris, Fox & Zhu (1997): sound 0.25 h/c, viscous 0.125 rho h^2/eta,
 // force 0.25 sqrt(h/|a|max) (+inf for no acceleration).
 struct DtCriteria {
@@ -168,8 +180,10 @@ class SphFluid {
       throw std::invalid_argument(
           "SphFluid: x, v (and wall, sphere, if given) must have equal sizes");
     }
+    using clock = std::chrono::steady_clock;
+    const clock::time_point t0 = clock::now();
     prepare(n);
-    nb_.update(box_, s.x, pk_[0].y, 8);
+    if (nb_.update(box_, s.x, pk_[0].y, 8)) split_ready_ = false;
     const std::vector<std::int32_t>& order = nb_.order();
     const int ni = static_cast<int>(n);
 
@@ -178,12 +192,27 @@ class SphFluid {
     bool walls = false;
     if (!s.wall.empty() || !s.sphere.empty()) {
       type_.resize(n);
+      if (fluid_slot_.size() != n) {
+        fluid_slot_.assign(n, 0);
+        split_ready_ = false;
+      }
       for (std::size_t q = 0; q < n; ++q) {
         const int i = order[q];
         type_[q] = s.is_sphere(i) ? 2 + s.sphere[i] : (s.is_wall(i) ? s.wall[i] : -1);
         walls = walls || type_[q] >= 0;
+        const std::uint8_t f = type_[q] < 0;
+        if (fluid_slot_[q] != f) split_ready_ = false;
+        fluid_slot_[q] = f;
       }
     }
+    // the fluid-fluid part of each row first, for the SIMD force pass: redone after every list
+    // build and whenever a slot's kind changed
+    if (walls && fast_ && !split_ready_) {
+      nb_.partition_rows(fluid_slot_.data(), split_);
+      split_ready_ = true;
+    }
+    const clock::time_point t1 = clock::now();
+    times_.neighbors += std::chrono::duration<double>(t1 - t0).count();
     s.d.resize(n);
     s.p.resize(n);
     const fluid_pairs::Rows rows = pair_rows();
@@ -222,19 +251,30 @@ class SphFluid {
       }
     }
 
+    times_.density += std::chrono::duration<double>(clock::now() - t1).count();
     return walls;
+  }
+
+  // Seconds spent so far per part of accelerations() (FluidPassTimes).
+  const FluidPassTimes& pass_times() const {
+    return times_;
   }
 
  private:
   // The second half: pressure + viscous forces, then the accelerations in the caller's order.
   void forces(FluidState& s, std::vector<Vec3>& acc, bool walls) {
+    using clock = std::chrono::steady_clock;
+    const clock::time_point t0 = clock::now();
     const std::size_t n = s.x.size();
     bodies_ = &s.bodies;
     const std::size_t nbody = s.bodies.size();
     tq_.assign(static_cast<std::size_t>(fluid_detail::max_threads()) * nbody, Vec3::Zero());
     const int ni = static_cast<int>(n);
     const std::vector<std::int32_t>& order = nb_.order();
-    const fluid_pairs::Rows rows = pair_rows();
+    fluid_pairs::Rows rows = pair_rows();
+    // with rigid particles: SIMD up to each row's split, the scalar loop from there
+    const bool split = fast_ && walls;
+    if (split) rows.ends = split_.data();
     acc.resize(n);
     const double a_coef =
         p_.viscous == ViscousForm::kMorris ? 2.0 * p_.eta : 5.0 * p_.eta / 3.0 - p_.zeta;
@@ -250,10 +290,10 @@ class SphFluid {
       std::fill(b + 4 * static_cast<std::size_t>(lo), b + 4 * (n + 1), 0.0);
       wf_[2 * t] = wf_[2 * t + 1] = Vec3::Zero();
       Vec3* torq = tq_.data() + static_cast<std::size_t>(t) * nbody;
-      if (fast_ && !walls) {
-        fluid_pairs::force_rows(rows, kc_, a_coef, b_coef, lo, hi, b);
-      } else {
-        force_rows_scalar(lo, hi, b, walls, a_coef, b_coef, wf_[2 * t], wf_[2 * t + 1], torq);
+      if (fast_) fluid_pairs::force_rows(rows, kc_, a_coef, b_coef, lo, hi, b);
+      if (!fast_ || walls) {
+        force_rows_scalar(lo, hi, split ? split_.data() : nullptr, b, walls, a_coef, b_coef,
+                          wf_[2 * t], wf_[2 * t + 1], torq);
       }
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -292,6 +332,7 @@ class SphFluid {
       s.wall_force[0] += wf_[2 * u];
       s.wall_force[1] += wf_[2 * u + 1];
     }
+    times_.forces += std::chrono::duration<double>(clock::now() - t0).count();
   }
 
  public:
@@ -346,6 +387,7 @@ class SphFluid {
   std::size_t memory_bytes() const {
     std::size_t b = sizeof(*this) + nb_.memory_bytes() + pk_.capacity() * sizeof(Packed) +
                     type_.capacity() * sizeof(std::int32_t) + part_.capacity() * sizeof(int) +
+                    split_.capacity() * sizeof(std::int64_t) + fluid_slot_.capacity() +
                     wf_.capacity() * sizeof(Vec3) + buf_.capacity() * sizeof(std::vector<double>);
     for (const auto& v : buf_) b += v.capacity() * sizeof(double);
     return b;
@@ -383,6 +425,10 @@ class SphFluid {
   std::vector<Packed> pk_;                // slot order, plus the dummy at n
   std::vector<std::vector<double>> buf_;  // per thread: 4 (n + 1) doubles
   std::vector<std::int32_t> type_;        // per slot: -1 fluid, 0 / 1 wall side, 2 + sphere
+  std::vector<std::uint8_t> fluid_slot_;  // per slot: 1 fluid (the kinds of the last state)
+  std::vector<std::int64_t> split_;       // per row: end of its fluid-fluid part
+  bool split_ready_ = false;              // split_ matches the list and fluid_slot_
+  FluidPassTimes times_;
   const std::vector<FluidBody>* bodies_ = nullptr;  // the state's spheres during a force pass
   std::vector<Vec3> tq_;                            // per thread and sphere: torque
   std::vector<int> part_;                           // first row of each thread
@@ -485,21 +531,24 @@ class SphFluid {
     }
   }
 
-  // Scalar force pass: other kernels, and states with wall particles (fluid-wall pairs with the
-  // mirrored pressure and density and the extrapolated velocity; wall-wall pairs skipped).
-  void force_rows_scalar(int lo, int hi, double* b, bool walls, double a_coef, double b_coef,
-                         Vec3& wf0, Vec3& wf1, Vec3* torq) const {
+  // Scalar force pass: other kernels, and states with rigid particles (fluid-wall pairs with the
+  // mirrored pressure and density and the extrapolated velocity; wall-wall pairs skipped). Row q
+  // from begin[q] on (the part after the SIMD pass's split), or whole with begin = nullptr.
+  void force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b, bool walls,
+                         double a_coef, double b_coef, Vec3& wf0, Vec3& wf1, Vec3* torq) const {
     const double rc2 = k_.support() * k_.support();
     const auto& off = nb_.offsets();
     const auto& ent = nb_.entries();
     const double* sh = nb_.shifts();
     Vec3* wf[2] = {&wf0, &wf1};
     for (int q = lo; q < hi; ++q) {
+      const std::int64_t k0 = begin != nullptr ? begin[q] : off[q];
+      if (k0 == off[q + 1]) continue;
       const Packed& P = pk_[q];
       const int tq = walls ? type_[q] : -1;
       const Vec3 yq(P.y[0], P.y[1], P.y[2]), vq(P.v[0], P.v[1], P.v[2]);
       Vec3 sum = Vec3::Zero();
-      for (std::int64_t k = off[q]; k < off[q + 1]; ++k) {
+      for (std::int64_t k = k0; k < off[q + 1]; ++k) {
         const int t = FluidNeighbors::slot(ent[k]);
         const int tt = walls ? type_[t] : -1;
         // rigid pairs: walls with walls and a sphere with itself never interact; different

@@ -9,9 +9,10 @@
 // Slot n (one past the last particle) is a dummy far away (position 1e30, the rest 0) that pads
 // the last chunk of a row; its buffer entries receive zeros and are ignored.
 //
-// A pass over rows [s_begin, s_end) adds to `buf`: for each listed pair (s, t), t > s, the pair
-// term to t's entry and the row's sum to s's entry after the row (so a thread that owns the rows
-// [s_begin, s_end) writes only entries >= s_begin, in a fixed order).
+// A pass over rows [s_begin, s_end) adds to `buf`: for each listed pair (s, t), t > s, of row s
+// up to its end (Rows::ends[s], or the whole row without ends), the pair term to t's entry and the
+// row's sum to s's entry after the row (so a thread that owns the rows [s_begin, s_end) writes only
+// entries >= s_begin, in a fixed order).
 //   density: buf[t] += W(r_st), buf[s] += sum_t W(r_st)   (self term not included)
 //   force:   buf[4 t + k] -= f_k, buf[4 s + k] += sum_t f_k with the pair force of fluid.hpp,
 //            f = [(p_s/d_s^2 + p_t/d_t^2) F - w b (r.v)/r^2] r - w a v,  w = F/(d_s d_t),
@@ -37,6 +38,9 @@ struct Rows {
   const double* shifts = nullptr;  // FluidNeighbors::shifts()
   const double* pk = nullptr;
   std::int32_t dummy = 0;  // slot of the dummy (= number of particles)
+  // Optional end of each row's part that the pass takes, entries [offsets[s], ends[s]) (a
+  // FluidNeighbors::partition_rows split); nullptr: the whole row, up to offsets[s + 1].
+  const std::int64_t* ends = nullptr;
 };
 
 void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_end, double* buf);

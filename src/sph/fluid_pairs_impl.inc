@@ -48,6 +48,10 @@ inline vd kernel_f(vd r, vd rinv, const KernelCoeffs& kc) {
   }
 }
 
+inline std::int64_t row_end(const Rows& R, int s) {
+  return R.ends != nullptr ? R.ends[s] : R.offsets[s + 1];
+}
+
 // The codes of one chunk: kW entries of a row, the tail padded with the dummy.
 struct Chunk {
   std::int32_t slot[kW];
@@ -80,7 +84,7 @@ void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_en
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]);
     vd sum = {};
     const std::uint32_t* e = R.entries + R.offsets[s];
-    const int m = static_cast<int>(R.offsets[s + 1] - R.offsets[s]);
+    const int m = static_cast<int>(row_end(R, s) - R.offsets[s]);
     auto chunk = [&](const std::uint32_t* codes) {
       Chunk c;
       decode(codes, R, c);
@@ -112,7 +116,7 @@ void force_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b, int
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     vd sx = {}, sy = {}, sz = {};
     const std::uint32_t* e = R.entries + R.offsets[s];
-    const int m = static_cast<int>(R.offsets[s + 1] - R.offsets[s]);
+    const int m = static_cast<int>(row_end(R, s) - R.offsets[s]);
     auto chunk = [&](const std::uint32_t* codes) {
       Chunk c;
       decode(codes, R, c);
