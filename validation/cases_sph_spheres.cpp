@@ -87,9 +87,14 @@ DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "
   const double g = 0.05 * 6.0 * kPi * K_ref / (L * L * L);
   std::unique_ptr<FluidRun> keep;
   const auto t0 = std::chrono::steady_clock::now();
-  FluidRun* run =
-      one_sphere_run(a_over_L, a_over_dx, Vec3::Zero(), Vec3::Zero(),
-                     fmt::format("body_force = [{:.17g}, 0.0, 0.0]\n{}", g, lines), keep);
+  // the fluid starts at the speed of the expected steady state, v = 0.05 (superficial 0.05 (1 -
+  // phi)): the mean flow then only relaxes by the code's drag error, not from rest
+  FluidRun* run = one_sphere_run(
+      a_over_L, a_over_dx, Vec3::Zero(), Vec3::Zero(),
+      fmt::format("body_force = [{:.17g}, 0.0, 0.0]\ninitial = \"uniform\"\ninitial_speed = "
+                  "0.05\n{}",
+                  g, lines),
+      keep);
   // the mean flow relaxes on tau = rho L^3 (1 - phi) / (6 pi eta a K) (the drag against the
   // fluid's inertia; 3.1 t0 at a/L = 0.2), the other periodic modes on (L/2 pi)^2/nu: run to the
   // longer of 4 tau (e^-4: K, a ratio of two quasi-steady quantities, is then steady to

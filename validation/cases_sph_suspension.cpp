@@ -116,10 +116,11 @@ double zarraga_fit(double phi) { return std::exp(-2.34 * phi) * std::pow(1.0 - p
 
 std::string run_detail(const SphShear& s, const SphShearResult& x) {
   return fmt::format(
-      "{} spheres, phi {:.4f}, box {:g}x{:g}x{:g} a, a/dx {}, gdot* {:g}, Re_p {:g}, strain {:g} "
+      "{} spheres, phi {:.4f} (bulk slab {:.4f}), box {:g}x{:g}x{:g} a, a/dx {}, gdot* {:g}, Re_p "
+      "{:g}, strain {:g} "
       "(transient {:g}), {} samples; gdot_eff/gdot {:.3f}; min gap {:.2e} a; max |rho/rho0-1| "
       "{:.3f}",
-      x.spheres, x.phi, s.lx, s.ly, s.lz, s.a_over_dx, s.gdot_star, s.re_p, s.strain, s.transient,
+      x.spheres, x.phi, x.r.phi_bulk, s.lx, s.ly, s.lz, s.a_over_dx, s.gdot_star, s.re_p, s.strain, s.transient,
       x.r.samples_averaged, x.r.gdot_eff / (s.gdot_star / (6.0 * kPi)), x.r.min_gap,
       x.density_dev);
 }
@@ -140,13 +141,15 @@ void write_plot(const std::string& out_dir, const std::string& name, const std::
 // Dilute suspensions (physics.md 4.3): eta_r at phi = 0.05 and 0.1 over several packings, in a
 // gap of 10 a; the intrinsic viscosity from eta_r = 1 + [eta] phi + 5.2 phi^2 (the O(phi^2)
 // term of Batchelor & Green for simple shear taken as known), per run [eta] = (eta_r - 1 -
-// 5.2 phi^2) / phi, averaged with weights 1/err^2; checked against Einstein's 2.5 +- 0.5.
+// 5.2 phi^2) / phi with phi that of the bulk slab in which gdot_eff is fitted (the volume
+// fraction of the fluid whose viscosity eta_r measures), averaged over the runs; checked
+// against Einstein's 2.5 +- 0.5.
 std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out_dir) {
   const std::string name = "dilute_viscosity";
   std::vector<CaseResult> rows;
   std::vector<SphShear> specs;
   const std::vector<double> phis = quick ? std::vector<double>{0.1} : std::vector<double>{0.05, 0.1};
-  const std::vector<long> seeds = quick ? std::vector<long>{1} : std::vector<long>{1, 2};
+  const std::vector<long> seeds = quick ? std::vector<long>{1} : std::vector<long>{1, 2, 3};
   for (double phi : phis)
     for (long seed : seeds) {
       SphShear s;
@@ -157,11 +160,10 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
       s.transient = 0.5;
       specs.push_back(s);
     }
-  double sw = 0.0, swy = 0.0;
-  std::vector<double> ys;
+  std::vector<double> ys, es;
   PlotSpec plot;
   plot.title = "SPH suspension, dilute: eta_r(phi), a/dx = 4, gap 10 a, Re_p = 0.1";
-  plot.xlabel = "phi";
+  plot.xlabel = "phi of the bulk slab (where gdot_eff is fitted)";
   plot.ylabel = "eta_r";
   PlotSeries sim_s, ein, bg;
   sim_s.label = "sphlub SPH (wall stress / eta0 gdot_eff)";
@@ -171,29 +173,37 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
   bg.label = "1 + 2.5 phi + 5.2 phi^2 (Batchelor & Green, simple shear)";
   for (const SphShear& s : specs) {
     const SphShearResult& x = run_sph_shear(name, s, out_dir);
-    const double y = (x.r.eta_r - 1.0 - 5.2 * x.phi * x.phi) / x.phi;
-    const double e = std::max(x.r.eta_r_err, 1e-6) / x.phi;
-    sw += 1.0 / (e * e);
-    swy += y / (e * e);
+    // phi of the bulk slab where gdot_eff is fitted (the spheres' centres keep a from the
+    // walls, so the bulk holds more than the nominal phi); the nominal one reported beside
+    const double pb = x.r.phi_bulk;
+    const double y = (x.r.eta_r - 1.0 - 5.2 * pb * pb) / pb;
+    const double y_nom = (x.r.eta_r - 1.0 - 5.2 * x.phi * x.phi) / x.phi;
     ys.push_back(y);
+    es.push_back(x.r.eta_r_err / pb);
     rows.push_back(costed_run(
         report(name,
-               fmt::format("phi={:.3f} seed {}: eta_r {:.3f}+-{:.3f}", x.phi, s.seed, x.r.eta_r,
-                           x.r.eta_r_err),
-               x.r.eta_r, 1.0 + 2.5 * x.phi + 5.2 * x.phi * x.phi,
-               fmt::format("reference 1 + 2.5 phi + 5.2 phi^2; [eta] of this run {:.2f}; {}", y,
-                           run_detail(s, x))),
+               fmt::format("phi={:.3f} (bulk {:.3f}) seed {}: eta_r {:.3f}+-{:.3f}", x.phi, pb,
+                           s.seed, x.r.eta_r, x.r.eta_r_err),
+               x.r.eta_r, 1.0 + 2.5 * pb + 5.2 * pb * pb,
+               fmt::format("reference 1 + 2.5 phi + 5.2 phi^2 at the bulk phi; [eta] of this run "
+                           "{:.2f} (with the nominal phi {:.2f}); {}",
+                           y, y_nom, run_detail(s, x))),
         x));
-    sim_s.x.push_back(x.phi);
+    sim_s.x.push_back(pb);
     sim_s.y.push_back(x.r.eta_r);
     sim_s.yerr.push_back(x.r.eta_r_err);
   }
-  const double mean = swy / sw;
-  // the error of the mean: the weighted one, or the scatter of the runs if that is larger
-  double scatter = 0.0;
+  // the plain mean over the runs: the packings differ far more than a run's block error says
+  // (with 8-15 spheres in the gap, where the few spheres sit, near a wall or not, dominates), so
+  // weights 1/err^2 would follow whichever run happened to be quiet; the error of the mean is
+  // the runs' scatter, or the block errors if those are larger
+  const double n = static_cast<double>(ys.size());
+  double mean = 0.0, scatter = 0.0, block = 0.0;
+  for (double y : ys) mean += y / n;
   for (double y : ys) scatter += (y - mean) * (y - mean);
-  const double err = std::max(std::sqrt(1.0 / sw),
-                              ys.size() > 1 ? std::sqrt(scatter / (ys.size() - 1) / ys.size()) : 0.0);
+  for (double e : es) block += e * e;
+  const double err =
+      std::max(std::sqrt(block) / n, ys.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0);
   rows.push_back(check_abs(name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", mean, err),
                            mean, 2.5, 0.5,
                            fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));

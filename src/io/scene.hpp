@@ -157,10 +157,10 @@ struct FluidSceneParams {
     v.number("wall_beta_max", wall_beta_max, "1",
              "cap of Morris's extrapolation factor beta = 1 + s_wall/s_fluid at walls (inf: none)",
              Range{1.0, std::numeric_limits<double>::infinity(), false, false});
-    v.choice("initial", initial, {"rest", "affine", "taylor_green"},
-             "initial velocity: rest, the walls' linear shear profile, or U (sin kx cos ky, "
-             "-cos kx sin ky, 0) with k = 2 pi/L_x");
-    v.number("initial_speed", initial_speed, "a/t0", "taylor_green: amplitude U",
+    v.choice("initial", initial, {"rest", "affine", "taylor_green", "uniform"},
+             "initial velocity: rest, the walls' linear shear profile, U (sin kx cos ky, "
+             "-cos kx sin ky, 0) with k = 2 pi/L_x, or a uniform U along x (fluid particles)");
+    v.number("initial_speed", initial_speed, "a/t0", "taylor_green / uniform: the speed U",
              Range::positive());
     v.number("skin_over_dx", skin_over_dx, "1", "Verlet skin of the fluid neighbour list over dx",
              Range::non_negative());

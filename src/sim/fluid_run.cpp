@@ -108,7 +108,8 @@ FluidRun::FluidRun(const Scene& scene) : scene_(scene) {
   }
   // reference speed for the sound speed and the background pressure
   d.u_ref = std::abs(d.wall_speed);
-  if (f.initial == "taylor_green") d.u_ref = std::max(d.u_ref, f.initial_speed);
+  if (f.initial == "taylor_green" || f.initial == "uniform")
+    d.u_ref = std::max(d.u_ref, f.initial_speed);
   if (walls) d.u_ref = std::max(d.u_ref, std::abs(f.body_force.x()) * L.z() * L.z() / (8.0 * d.nu));
   if (!walls && !f.body_force.isZero() && scene_.run.time > 0.0)
     d.u_ref = std::max(d.u_ref, f.body_force.norm() * scene_.run.time);
@@ -153,6 +154,7 @@ FluidRun::FluidRun(const Scene& scene) : scene_(scene) {
         Vec3 v = Vec3::Zero();
         if (side >= 0) v.x() = side == 0 ? -d.wall_speed : d.wall_speed;
         if (f.initial == "affine" && side < 0) v.x() = d.gdot * (x.z() - 0.5 * L.z());
+        if (f.initial == "uniform" && side < 0) v.x() = f.initial_speed;
         if (f.initial == "taylor_green") {
           const double k = tg.k();
           v = f.initial_speed * Vec3(std::sin(k * x.x()) * std::cos(k * x.y()),
@@ -473,6 +475,16 @@ FluidSample FluidRun::sample() const {
         n += 1.0;
       }
       q.gdot_eff = n > 1.0 ? (szv - sz * sv / n) / (szz - sz * sz / n) : kNaN;
+      // sphere volume inside the slab [z0, z1]: pi (a^2 u - u^3/3) between the clipped ends
+      const double z0 = mg * lz, z1 = (1.0 - mg) * lz;
+      double vol = 0.0;
+      for (std::size_t k = 0; k < sp_.size(); ++k) {
+        const double a = sp_.radius[k], zc = sp_.x[k].z();
+        const double u0 = std::max(z0 - zc, -a), u1 = std::min(z1 - zc, a);
+        if (u1 > u0)
+          vol += kPi * (a * a * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
+      }
+      q.phi_bulk = vol / (area * (z1 - z0));
       const double sigma =
           0.5 * (q.sigma[0] + q.sigma_effects[0] + q.sigma[1] + q.sigma_effects[1]);
       q.eta_r = sigma / (d_.eta * q.gdot_eff);
@@ -606,6 +618,14 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
       res.eta_r = b.mean;
       res.eta_r_err = b.stderr_mean;
       res.gdot_eff = block_average(gd, 2).mean;
+      double pb = 0.0;
+      long npb = 0;
+      for (const FluidSample& q : res.series)
+        if (d_.gdot * q.time >= scene_.run.transient_strain && q.step != 0) {
+          pb += q.phi_bulk;
+          ++npb;
+        }
+      res.phi_bulk = pb / std::max(1L, npb);
     } else {
       res.eta_r = res.eta_r_err = res.gdot_eff = kNaN;
     }
@@ -753,6 +773,7 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
     j += ",\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot\":" + json_number(d.gdot);
     j += ",\"samples_averaged\":" + std::to_string(res.samples_averaged);
     j += ",\"min_gap\":" + json_number(res.min_gap);
+    j += ",\"phi_bulk\":" + json_number(res.phi_bulk);
     // mean wall stress after the transient by component, and its share of eta_r
     j += ",\"sigma_by_component\":{";
     for (std::size_t c = 0; c < res.components.size(); ++c)
@@ -794,15 +815,17 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   const bool susp = d.n_spheres > 0;
   ts << "step,time,kinetic,kinetic_analytic,density_dev,max_speed,sigma_bottom,sigma_top,"
         "sigma_analytic"
-     << (susp ? ",strain,sigma_effects_bottom,sigma_effects_top,gdot_eff,eta_r,min_gap" : "")
+     << (susp ? ",strain,sigma_effects_bottom,sigma_effects_top,gdot_eff,eta_r,min_gap,phi_bulk"
+              : "")
      << "\n";
   for (const FluidSample& q : res.series) {
     ts << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.6e},{:.8g},{:.10g},{:.10g},{:.10g}", q.step,
                       q.time, q.kinetic, q.kinetic_analytic, q.density_dev, q.max_speed, q.sigma[0],
                       q.sigma[1], q.sigma_analytic);
     if (susp)
-      ts << fmt::format(",{:.8g},{:.10g},{:.10g},{:.10g},{:.10g},{:.6e}", d.gdot * q.time,
-                        q.sigma_effects[0], q.sigma_effects[1], q.gdot_eff, q.eta_r, q.min_gap);
+      ts << fmt::format(",{:.8g},{:.10g},{:.10g},{:.10g},{:.10g},{:.6e},{:.6g}", d.gdot * q.time,
+                        q.sigma_effects[0], q.sigma_effects[1], q.gdot_eff, q.eta_r, q.min_gap,
+                        q.phi_bulk);
     ts << "\n";
   }
   write_file(path("timeseries.csv"), ts.str());

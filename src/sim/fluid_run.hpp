@@ -75,6 +75,10 @@ struct FluidSample {
   std::vector<double> sigma_by_effect;  // each effect's wall stress (mean of the two walls)
   std::vector<double> virial_xz_by_effect;  // each effect's pair stress -W_xz / V (tension +)
   double gdot_eff = 0.0, eta_r = 0.0, min_gap = 0.0;
+  // the spheres' volume fraction in the bulk slab where gdot_eff is fitted (exact sphere-slab
+  // intersections): the phi that goes with eta_r there (spheres are excluded from a layer of
+  // about a at each wall, so the bulk holds more than the nominal phi)
+  double phi_bulk = 0.0;
 };
 
 struct FluidRunResult {
@@ -91,6 +95,7 @@ struct FluidRunResult {
   double density_dev_max = 0.0;
   // suspensions: eta_r over the samples after run.transient_strain, with its block error
   double eta_r = 0.0, eta_r_err = 0.0, gdot_eff = 0.0, min_gap = 0.0;
+  double phi_bulk = 0.0;  // mean over the same samples as eta_r
   long samples_averaged = 0;
   // the mean wall stress after the transient by component: the SPH fluid's pair forces, then
   // each effect (names in `components`), all in F0/a^2
