@@ -196,6 +196,27 @@ Channel channel(int nz, double dx, double jitter, std::uint64_t seed) {
   return c;
 }
 
+// The oracle's accelerations of a channel state (zero for wall particles), its number densities
+// and its forces on the two walls.
+struct ChannelOracle {
+  std::vector<Vec3> acc;
+  std::vector<double> d;
+  Vec3 wf[2];
+};
+ChannelOracle channel_oracle(const Channel& c, const QuinticSpline& k, bool morris) {
+  ChannelOracle o;
+  o.d = brute_number_density(c.box, c.s.x, k);
+  std::vector<double> p(o.d.size());
+  for (std::size_t i = 0; i < o.d.size(); ++i) p[i] = c.fp.eos.pressure(c.fp.mass * o.d[i]);
+  const auto f =
+      brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, o.d, p, c.fp.eta, c.fp.zeta, morris,
+                              c.fp.wall_z, c.fp.wall_speed, c.fp.beta_max, o.wf);
+  o.acc.resize(o.d.size());
+  for (std::size_t i = 0; i < o.d.size(); ++i)
+    o.acc[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.body_force);
+  return o;
+}
+
 double max_rel(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double dev = 0.0, amax = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -305,18 +326,9 @@ TEST(Sph, FluidWallKindsChangeWithoutRebuild) {
   for (const std::vector<int>* kinds : {&bottom_only, &walls, &bottom_only}) {
     c.s.wall = *kinds;
     fluid.accelerations(c.s, acc);
-    const std::vector<double> d = brute_number_density(c.box, c.s.x, k);
-    std::vector<double> p(d.size());
-    for (std::size_t i = 0; i < d.size(); ++i) p[i] = c.fp.eos.pressure(c.fp.mass * d[i]);
-    Vec3 wf[2];
-    const auto f =
-        brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, d, p, c.fp.eta, c.fp.zeta, false,
-                                c.fp.wall_z, c.fp.wall_speed, c.fp.beta_max, wf);
-    std::vector<Vec3> ref(d.size());
-    for (std::size_t i = 0; i < d.size(); ++i)
-      ref[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.body_force);
-    EXPECT_LT(max_rel(acc, ref), 1e-12);
-    EXPECT_LT((c.s.wall_force[0] - wf[0]).norm(), 1e-12 * (wf[0].norm() + 1.0));
+    const ChannelOracle o = channel_oracle(c, k, false);
+    EXPECT_LT(max_rel(acc, o.acc), 1e-12);
+    EXPECT_LT((c.s.wall_force[0] - o.wf[0]).norm(), 1e-12 * (o.wf[0].norm() + 1.0));
   }
   EXPECT_EQ(fluid.neighbor_builds(), 1u);
 }
@@ -403,17 +415,12 @@ TEST(Sph, FluidWithWallsMatchesBruteForce) {
     SphFluid fluid(c.fp, k, c.box, dx);
     std::vector<Vec3> acc;
     fluid.accelerations(c.s, acc);
-    const std::vector<double> d = brute_number_density(c.box, c.s.x, k);
-    std::vector<double> p(d.size());
-    for (std::size_t i = 0; i < d.size(); ++i) p[i] = c.fp.eos.pressure(c.fp.mass * d[i]);
-    Vec3 wf[2];
-    const auto f =
-        brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, d, p, c.fp.eta, c.fp.zeta, morris,
-                                c.fp.wall_z, c.fp.wall_speed, c.fp.beta_max, wf);
-    std::vector<Vec3> ref(d.size());
+    const ChannelOracle o = channel_oracle(c, k, morris);
+    const std::vector<double>& d = o.d;
+    const std::vector<Vec3>& ref = o.acc;
+    const Vec3* wf = o.wf;
     double dd = 0.0;
     for (std::size_t i = 0; i < d.size(); ++i) {
-      ref[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.body_force);
       dd = std::max(dd, std::abs(c.s.d[i] - d[i]) / d[i]);
       if (c.s.wall[i] >= 0) {
         EXPECT_EQ(acc[i], Vec3::Zero());

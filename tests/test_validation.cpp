@@ -29,4 +29,5 @@ INSTANTIATE_TEST_SUITE_P(Cases, ValidationQuick,
                                            "dense_shear_stability", "momentum_conservation",
                                            "thinning_limits", "ld_viscosity_phi", "sph_kernel",
                                            "sph_taylor_green", "sph_couette", "sph_poiseuille",
-                                           "rotating_sphere", "two_spheres_in_fluid"));
+                                           "rotating_sphere", "two_spheres_in_fluid",
+                                           "concentrated_viscosity", "dilute_viscosity"));

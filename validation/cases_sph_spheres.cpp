@@ -202,9 +202,8 @@ std::vector<CaseResult> case_rotating_sphere(bool quick, const std::string&) {
   };
   // quick: the extrapolation itself (no cap) is checked; the default cap's result (a miss of
   // about 11 %, ARCHITECTURE.md "the beta cap") only in the full case
-  std::vector<Variant> variants = {
-      quick ? Variant{4, "sphere_beta_max = inf", "no beta cap", true}
-            : Variant{4, "", "scene defaults", true}};
+  std::vector<Variant> variants = {quick ? Variant{4, "sphere_beta_max = inf", "no beta cap", true}
+                                         : Variant{4, "", "scene defaults", true}};
   if (!quick) {
     variants.push_back({3, "", "scene defaults", false});
     variants.push_back({6, "", "scene defaults", false});

@@ -37,24 +37,29 @@ struct SphShear {
   double re_p = 0.1;
   int a_over_dx = 4;
   double strain = 3.0, transient = 1.0;
+  double tau_inv = 0.0;  // repulsion range [a] (0: the scene's, 1e-2 a)
 };
 
 std::vector<std::string> sph_overrides(const SphShear& s) {
   const double gdot = s.gdot_star / (6.0 * kPi);
-  return {fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", s.lx, s.ly, s.lz),
-          fmt::format("spheres.phi={:.17g}", s.phi),
-          fmt::format("spheres.seed={}", s.seed),
-          fmt::format("walls.gdot_star={:.17g}", s.gdot_star),
-          fmt::format("fluid.density={:.17g}", s.re_p / gdot),
-          fmt::format("fluid.dx={:.17g}", 1.0 / s.a_over_dx),
-          fmt::format("run.strain={:.17g}", s.strain),
-          fmt::format("run.transient_strain={:.17g}", s.transient),
-          "output.progress_interval=30"};
+  std::vector<std::string> o = {
+      fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", s.lx, s.ly, s.lz),
+      fmt::format("spheres.phi={:.17g}", s.phi),
+      fmt::format("spheres.seed={}", s.seed),
+      fmt::format("walls.gdot_star={:.17g}", s.gdot_star),
+      fmt::format("fluid.density={:.17g}", s.re_p / gdot),
+      fmt::format("fluid.dx={:.17g}", 1.0 / s.a_over_dx),
+      fmt::format("run.strain={:.17g}", s.strain),
+      fmt::format("run.transient_strain={:.17g}", s.transient),
+      "output.progress_interval=30"};
+  if (s.tau_inv > 0.0) o.push_back(fmt::format("repulsion.tau_inv={:.17g}", s.tau_inv));
+  return o;
 }
 
 std::string tag_of(const SphShear& s) {
-  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}", s.phi,
-                     s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain);
+  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}{}", s.phi,
+                     s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain,
+                     s.tau_inv > 0.0 ? fmt::format("_tau{:g}", s.tau_inv) : "");
 }
 
 struct SphShearResult {
@@ -76,10 +81,9 @@ const SphShearResult& run_sph_shear(const std::string& name, const SphShear& spe
   const Scene sc = load_scene("sph_suspension", sph_overrides(spec));
   const auto t0 = std::chrono::steady_clock::now();
   FluidRun run(sc);
-  std::cerr << fmt::format("  {}: {} spheres, {} particles, {} steps\n", tag,
-                           run.derived().n_spheres,
-                           run.derived().n_fluid + run.derived().n_wall + run.derived().n_boundary,
-                           run.derived().steps);
+  std::cerr << fmt::format(
+      "  {}: {} spheres, {} particles, {} steps\n", tag, run.derived().n_spheres,
+      run.derived().n_fluid + run.derived().n_wall + run.derived().n_boundary, run.derived().steps);
   SphShearResult out;
   out.r = run.run(&std::cerr);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -111,8 +115,12 @@ RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std
   return r;
 }
 
-double krieger_dougherty(double phi) { return std::pow(1.0 - phi / 0.63, -2.5 * 0.63); }
-double zarraga_fit(double phi) { return std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0); }
+double krieger_dougherty(double phi) {
+  return std::pow(1.0 - phi / 0.63, -2.5 * 0.63);
+}
+double zarraga_fit(double phi) {
+  return std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0);
+}
 
 std::string run_detail(const SphShear& s, const SphShearResult& x) {
   return fmt::format(
@@ -120,8 +128,8 @@ std::string run_detail(const SphShear& s, const SphShearResult& x) {
       "{:g}, strain {:g} "
       "(transient {:g}), {} samples; gdot_eff/gdot {:.3f}; min gap {:.2e} a; max |rho/rho0-1| "
       "{:.3f}",
-      x.spheres, x.phi, x.r.phi_bulk, s.lx, s.ly, s.lz, s.a_over_dx, s.gdot_star, s.re_p, s.strain, s.transient,
-      x.r.samples_averaged, x.r.gdot_eff / (s.gdot_star / (6.0 * kPi)), x.r.min_gap,
+      x.spheres, x.phi, x.r.phi_bulk, s.lx, s.ly, s.lz, s.a_over_dx, s.gdot_star, s.re_p, s.strain,
+      s.transient, x.r.samples_averaged, x.r.gdot_eff / (s.gdot_star / (6.0 * kPi)), x.r.min_gap,
       x.density_dev);
 }
 
@@ -148,7 +156,8 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
   const std::string name = "dilute_viscosity";
   std::vector<CaseResult> rows;
   std::vector<SphShear> specs;
-  const std::vector<double> phis = quick ? std::vector<double>{0.1} : std::vector<double>{0.05, 0.1};
+  const std::vector<double> phis =
+      quick ? std::vector<double>{0.1} : std::vector<double>{0.05, 0.1};
   const std::vector<long> seeds = quick ? std::vector<long>{1} : std::vector<long>{1, 2, 3};
   for (double phi : phis)
     for (long seed : seeds) {
@@ -204,9 +213,9 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
   for (double e : es) block += e * e;
   const double err =
       std::max(std::sqrt(block) / n, ys.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0);
-  rows.push_back(check_abs(name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", mean, err),
-                           mean, 2.5, 0.5,
-                           fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));
+  rows.push_back(check_abs(
+      name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", mean, err), mean, 2.5, 0.5,
+      fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));
   for (double phi = 0.0; phi <= 0.12; phi += 0.01) {
     ein.x.push_back(phi);
     ein.y.push_back(1.0 + 2.5 * phi);
@@ -250,8 +259,7 @@ std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::strin
         name,
         fmt::format("phi={:.3f}: eta_r {:.3f}+-{:.3f} in [0.8 KD, 1.25 Zarraga]", x.phi, e,
                     x.r.eta_r_err),
-        e >= lo && e <= hi,
-        fmt::format("band [{:.3f}, {:.3f}]; {}", lo, hi, run_detail(s, x)));
+        e >= lo && e <= hi, fmt::format("band [{:.3f}, {:.3f}]; {}", lo, hi, run_detail(s, x)));
     c.value = e;
     c.reference = 0.5 * (lo + hi);
     c.tolerance = 0.5 * (hi - lo);
@@ -278,8 +286,7 @@ std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::strin
     ld_s.yerr.push_back(ld.eta_r_err);
   }
   for (double phi = 0.0; phi <= 0.45; phi += 0.01) {
-    for (auto [series, f] :
-         {std::pair{&kd, 1.0}, std::pair{&kd08, 0.8}}) {
+    for (auto [series, f] : {std::pair{&kd, 1.0}, std::pair{&kd08, 0.8}}) {
       series->x.push_back(phi);
       series->y.push_back(f * krieger_dougherty(phi));
     }
@@ -295,8 +302,10 @@ std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::strin
 
 // Newtonian "mild shear thickening" (physics.md 4.5): eta_r at phi = 0.4 for gdot* = 1.13,
 // 11.3 and 113 (two decades up to the seed's gdot*_max, Decision 2; the particle Reynolds number
-// held at 0.1): non-decreasing within the error bars (each step may fall by at most the sum of
-// the two standard errors); the slope d eta_r / d log10 gdot* over the mean eta_r reported.
+// held at 0.1), with the repulsion range of the reference, tau^-1 = 1e-3 a (with the scene's
+// 1e-2 a the rate-independent repulsion F0 carries a stress that thins as 1/gdot*):
+// non-decreasing within the error bars (each step may fall by at most the sum of the two
+// standard errors); the slope d eta_r / d log10 gdot* over the mean eta_r reported.
 std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_dir) {
   const std::string name = "mild_thickening";
   std::vector<CaseResult> rows;
@@ -304,7 +313,8 @@ std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_
       quick ? std::vector<double>{1.13, 113.0} : std::vector<double>{1.13, 11.3, 113.0};
   std::vector<double> lg, eta, err;
   PlotSpec plot;
-  plot.title = "SPH suspension, Newtonian, phi = 0.4: eta_r(gdot*), box 8 a, a/dx = 4";
+  plot.title =
+      "SPH suspension, Newtonian, phi = 0.4: eta_r(gdot*), box 8 a, a/dx = 4, tau^-1 = 1e-3 a";
   plot.xlabel = "gdot* = 6 pi eta0 a^2 gdot / F0";
   plot.ylabel = "eta_r";
   plot.log_x = true;
@@ -315,6 +325,7 @@ std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_
     SphShear s;
     s.phi = 0.4;
     s.gdot_star = g;
+    s.tau_inv = 1e-3;
     if (quick) s.strain = 2.0;
     const SphShearResult& x = run_sph_shear(name, s, out_dir);
     rows.push_back(costed_run(

@@ -12,9 +12,9 @@
 #include <variant>
 
 #include "boundary/sphere_lattice.hpp"
-#include "effects/lubrication.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "effects/lubrication.hpp"
 #include "io/json.hpp"
 #include "io/sphere_files.hpp"
 #include "io/svg_plot.hpp"
@@ -481,8 +481,7 @@ FluidSample FluidRun::sample() const {
       for (std::size_t k = 0; k < sp_.size(); ++k) {
         const double a = sp_.radius[k], zc = sp_.x[k].z();
         const double u0 = std::max(z0 - zc, -a), u1 = std::min(z1 - zc, a);
-        if (u1 > u0)
-          vol += kPi * (a * a * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
+        if (u1 > u0) vol += kPi * (a * a * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
       }
       q.phi_bulk = vol / (area * (z1 - z0));
       const double sigma =
@@ -526,12 +525,12 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
         // spread the sample budget over the samples still to come (as Simulation::run)
         const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
         const long left = std::max(1L, (d_.steps - k) / every + 1);
-        const std::size_t want = std::max<std::size_t>(
-            1, (budget - std::min(budget, res.gap_samples.size())) / static_cast<std::size_t>(left));
-        gap_pairs_seen = collect_gap_samples(geo_, sp_, snl_->pairs(), *lub,
-                                             std::max<std::size_t>(1, gap_pairs_seen / want),
-                                             static_cast<std::size_t>(k / every), budget,
-                                             res.gap_samples);
+        const std::size_t want =
+            std::max<std::size_t>(1, (budget - std::min(budget, res.gap_samples.size())) /
+                                         static_cast<std::size_t>(left));
+        gap_pairs_seen = collect_gap_samples(
+            geo_, sp_, snl_->pairs(), *lub, std::max<std::size_t>(1, gap_pairs_seen / want),
+            static_cast<std::size_t>(k / every), budget, res.gap_samples);
       }
     }
     const bool last = k == d_.steps || (stop && *stop);

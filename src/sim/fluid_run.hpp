@@ -72,7 +72,7 @@ struct FluidSample {
   // v_x(z) over the fluid particles away from the walls, output.bulk_margin) and
   // eta_r = <sigma> / (eta0 gdot_eff); the smallest sphere-sphere / sphere-wall surface gap
   double sigma_effects[2] = {0.0, 0.0};
-  std::vector<double> sigma_by_effect;  // each effect's wall stress (mean of the two walls)
+  std::vector<double> sigma_by_effect;      // each effect's wall stress (mean of the two walls)
   std::vector<double> virial_xz_by_effect;  // each effect's pair stress -W_xz / V (tension +)
   double gdot_eff = 0.0, eta_r = 0.0, min_gap = 0.0;
   // the spheres' volume fraction in the bulk slab where gdot_eff is fitted (exact sphere-slab

@@ -222,8 +222,7 @@ std::string forces_text(Simulation& sim) {
   return o.str();
 }
 
-void write_gap_samples(const std::string& dir, const std::vector<GapSample>& samples,
-                       double gdot) {
+void write_gap_samples(const std::string& dir, const std::vector<GapSample>& samples, double gdot) {
   namespace fs = std::filesystem;
   std::ostringstream gs;
   gs << "# local gap shear rates of lubricated pairs after the transient; gdot_loc = "
