@@ -24,6 +24,11 @@ Outputs (written to DIR, default RUN_DIR; each path is printed):
     gap_shear_rates.png    distribution of log10(gdot_loc/gdot) and gdot_loc/gdot against the
                            surface gap s (cf. Fig. 2 of Vazquez-Quesada, Tanner & Ellero,
                            PRL 116, 2016)
+An SPH suspension folder (summary.json with `describe` and `results`; timeseries.csv with
+step,time,...,sigma_bottom,sigma_top,...,strain,sigma_effects_bottom,sigma_effects_top,gdot_eff,
+eta_r,min_gap) gives timeseries.png (wall stress of the fluid and the effects, eta_r with the
+run mean +- error, gdot_eff over nominal, smallest gap, density deviation), profiles.png (the
+last layer-averaged vx(z) of profiles.csv) and gap_shear_rates.png as above.
 An optional input that is missing or empty is skipped with a message.
 
 Units are sphlub's reduced units: length a, viscosity eta0, force F0, time eta0 a^2/F0.
@@ -58,6 +63,9 @@ U_VELOCITY = r"$a\,F_0/(\eta_0 a^2)$"
 TIMESERIES_COLUMNS = ("strain", "sigma_particles", "eta_r_inst", "min_gap", "sweeps", "substeps")
 PROFILE_COLUMNS = ("z", "vx_mean", "count", "in_bulk", "vx_fit")
 GAP_COLUMNS = ("s", "gdot_loc_over_gdot")
+SPH_COLUMNS = ("strain", "sigma_bottom", "sigma_top", "sigma_effects_bottom", "sigma_effects_top",
+               "gdot_eff", "eta_r", "min_gap", "density_dev")
+SPH_PROFILE_COLUMNS = ("time", "z", "value", "count")
 
 
 class InputError(Exception):
@@ -214,11 +222,36 @@ class Run:
             if not os.path.isfile(os.path.join(run_dir, name)):
                 raise InputError(f"{os.path.join(run_dir, name)}: missing (not a sphlub run folder?)")
         self.summary = read_summary(os.path.join(run_dir, "summary.json"))
-        self.scene = Scene(self.summary.get("scene"))
-        self.timeseries = read_table(os.path.join(run_dir, "timeseries.csv"), TIMESERIES_COLUMNS)
+        # an SPH suspension run: summary.json = {describe, results}
+        self.sph = isinstance(self.summary.get("describe"), dict) and isinstance(
+            self.summary.get("results"), dict)
+        if self.sph:
+            d = self.summary["describe"]
+            flat = dict(self.summary["results"])
+            derived = d.get("derived", {}) if isinstance(d.get("derived"), dict) else {}
+            for key, name in (("phi (volume fraction)", "phi"),):
+                try:
+                    flat[name] = float(derived.get(key))
+                except (TypeError, ValueError):
+                    pass
+            spheres = str(derived.get("spheres (boundary particles)", "?")).split(" ")[0]
+            flat["N"] = spheres
+            flat["sphlub_version"] = "(SPH suspension)"
+            self.scene = Scene({"scene": d.get("scene"), "sections": d.get("sections"),
+                                "scene_toml": d.get("scene_toml")})
+            try:
+                flat["gdot_star"] = float(self.scene._resolved("walls", "gdot_star"))
+            except (TypeError, ValueError):
+                pass
+            self.summary = flat
+        else:
+            self.scene = Scene(self.summary.get("scene"))
+        self.timeseries = read_table(os.path.join(run_dir, "timeseries.csv"),
+                                     SPH_COLUMNS if self.sph else TIMESERIES_COLUMNS)
         if len(self.timeseries) == 0:
             raise InputError(f"{self.timeseries.path}: no data rows")
-        self.profile = self._optional("velocity_profile.csv", PROFILE_COLUMNS)
+        self.profile = self._optional("profiles.csv" if self.sph else "velocity_profile.csv",
+                                      SPH_PROFILE_COLUMNS if self.sph else PROFILE_COLUMNS)
         self.gaps = self._optional("gap_samples.csv", GAP_COLUMNS)
         self.scene_name = (scene_name_from_comments(self.timeseries.comments)
                            or self.scene.name or "?")
@@ -437,6 +470,67 @@ def plot_gap_shear_rates(run, out_dir):
     save(fig, out_dir, "gap_shear_rates.png")
 
 
+def plot_sph_timeseries(run, out_dir):
+    ts = run.timeseries
+    strain = ts.col("strain")
+    keep = strain > 0
+    fig, axes = plt.subplots(4, 1, sharex=True, figsize=(8, 11))
+    ax_s, ax_eta, ax_gd, ax_gap = axes
+    for col, label in (("sigma_bottom", "fluid on the bottom wall"),
+                       ("sigma_top", "fluid on the top wall"),
+                       ("sigma_effects_bottom", "effects on the bottom wall"),
+                       ("sigma_effects_top", "effects on the top wall")):
+        ax_s.plot(strain[keep], ts.col(col)[keep], lw=1, label=label)
+    ax_s.set_ylabel(rf"$\sigma_{{xz}}$ [{U_STRESS}]")
+    ax_s.legend(fontsize=8)
+    eta = ts.col("eta_r")
+    ax_eta.plot(strain[keep], eta[keep], lw=1, color="C0", label=r"$\eta_r$ (instantaneous)")
+    mean, err = number(run.summary, "eta_r"), number(run.summary, "eta_r_err")
+    tr = run.scene.transient_strain()
+    if mean is not None:
+        ax_eta.axhline(mean, color="C1", lw=1.5,
+                       label=rf"mean after strain {tr:g}: {mean:.3f} $\pm$ {err or 0:.3f}")
+        if err:
+            ax_eta.axhspan(mean - err, mean + err, color="C1", alpha=0.2)
+    ax_eta.axvline(tr, color="k", ls=":", lw=1)
+    ax_eta.set_ylabel(r"$\eta_r = \sigma / (\eta_0 \dot\gamma_{\rm eff})$")
+    ax_eta.legend(fontsize=8)
+    gdot = number(run.summary, "gdot")
+    if gdot:
+        ax_gd.plot(strain[keep], ts.col("gdot_eff")[keep] / gdot, lw=1, color="C2")
+    ax_gd.set_ylabel(r"$\dot\gamma_{\rm eff}/\dot\gamma$ (bulk fit)")
+    ax_gap.semilogy(strain[keep], ts.col("min_gap")[keep], lw=1, color="C3",
+                    label="smallest surface gap [a]")
+    ax_gap.semilogy(strain[keep], ts.col("density_dev")[keep], lw=1, color="C4",
+                    label=r"max $|\rho/\rho_0 - 1|$")
+    ax_gap.legend(fontsize=8)
+    ax_gap.set_xlabel("strain")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"SPH suspension run\n{run.provenance()}", fontsize=10)
+    fig.tight_layout()
+    save(fig, out_dir, "timeseries.png")
+
+
+def plot_sph_profile(run, out_dir):
+    prof = run.profile
+    if prof is None:
+        print(f"{PROG}: {os.path.join(run.dir, 'profiles.csv')} not found; profiles.png skipped")
+        return
+    t = prof.col("time")
+    last = t == t.max()
+    fig, ax = plt.subplots(figsize=(6, 5))
+    ax.plot(prof.col("value")[last], prof.col("z")[last], "o-", ms=3,
+            label=f"fluid layers, t = {t.max():.4g}")
+    ax.set_xlabel(rf"$\langle v_x \rangle$ [{U_VELOCITY}]")
+    ax.set_ylabel("z [a]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(run.provenance(), fontsize=9)
+    fig.tight_layout()
+    save(fig, out_dir, "profiles.png")
+
+
 # --------------------------------------------------------------------------------------------
 
 def main(argv=None):
@@ -454,8 +548,12 @@ def main(argv=None):
     except InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
-    plot_timeseries(run, out_dir)
-    plot_velocity_profile(run, out_dir)
+    if run.sph:
+        plot_sph_timeseries(run, out_dir)
+        plot_sph_profile(run, out_dir)
+    else:
+        plot_timeseries(run, out_dir)
+        plot_velocity_profile(run, out_dir)
     plot_gap_shear_rates(run, out_dir)
     return 0
 

@@ -126,3 +126,15 @@ if(SPHLUB_HAVE_MPL)
   set_tests_properties(clients_plot PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run
     PASS_REGULAR_EXPRESSION "gap_shear_rates.png")
 endif()
+# `sphlub plot` on a short run of the default scene (the SPH suspension).
+set(clients_susp_dir ${CMAKE_BINARY_DIR}/clients_suspension_run)
+add_test(NAME clients_make_suspension_run
+  COMMAND $<TARGET_FILE:sphlub> run --quiet --out ${clients_susp_dir}
+          --set run.strain=0.05 --set run.transient_strain=0.02)
+set_tests_properties(clients_make_suspension_run PROPERTIES LABELS clients TIMEOUT 300
+  FIXTURES_SETUP clients_suspension_run)
+if(SPHLUB_HAVE_MPL)
+  add_test(NAME clients_plot_suspension COMMAND $<TARGET_FILE:sphlub> plot ${clients_susp_dir})
+  set_tests_properties(clients_plot_suspension PROPERTIES LABELS clients
+    FIXTURES_REQUIRED clients_suspension_run PASS_REGULAR_EXPRESSION "profiles.png")
+endif()
