@@ -229,11 +229,10 @@ class Run:
             d = self.summary["describe"]
             flat = dict(self.summary["results"])
             derived = d.get("derived", {}) if isinstance(d.get("derived"), dict) else {}
-            for key, name in (("phi (volume fraction)", "phi"),):
-                try:
-                    flat[name] = float(derived.get(key))
-                except (TypeError, ValueError):
-                    pass
+            try:
+                flat["phi"] = float(derived.get("phi (volume fraction)"))
+            except (TypeError, ValueError):
+                pass
             spheres = str(derived.get("spheres (boundary particles)", "?")).split(" ")[0]
             flat["N"] = spheres
             flat["sphlub_version"] = "(SPH suspension)"

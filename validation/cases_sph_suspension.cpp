@@ -17,6 +17,7 @@
 #include "core/constants.hpp"
 #include "io/scene.hpp"
 #include "io/svg_plot.hpp"
+#include "observables/statistics.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/report.hpp"
 #include "sim/simulation.hpp"
@@ -207,15 +208,15 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
   // weights 1/err^2 would follow whichever run happened to be quiet; the error of the mean is
   // the runs' scatter, or the block errors if those are larger
   const double n = static_cast<double>(ys.size());
-  double mean = 0.0, scatter = 0.0, block = 0.0;
-  for (double y : ys) mean += y / n;
-  for (double y : ys) scatter += (y - mean) * (y - mean);
+  const double m = mean(ys);
+  double scatter = 0.0, block = 0.0;
+  for (double y : ys) scatter += (y - m) * (y - m);
   for (double e : es) block += e * e;
   const double err =
       std::max(std::sqrt(block) / n, ys.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0);
-  rows.push_back(check_abs(
-      name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", mean, err), mean, 2.5, 0.5,
-      fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));
+  rows.push_back(
+      check_abs(name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", m, err), m, 2.5,
+                0.5, fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));
   for (double phi = 0.0; phi <= 0.12; phi += 0.01) {
     ein.x.push_back(phi);
     ein.y.push_back(1.0 + 2.5 * phi);
@@ -350,17 +351,9 @@ std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_
   rows.push_back(check_true(
       name, "eta_r non-decreasing in gdot* within error bars", mono,
       fmt::format("largest fall between neighbours {:.2f} (sum of the two errors)", worst)));
-  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
-  const double n = static_cast<double>(lg.size());
-  for (std::size_t k = 0; k < lg.size(); ++k) {
-    sx += lg[k];
-    sy += eta[k];
-    sxx += lg[k] * lg[k];
-    sxy += lg[k] * eta[k];
-  }
-  const double slope = (sxy - sx * sy / n) / (sxx - sx * sx / n);
+  const double slope = fit_line(lg, eta).slope;
   rows.push_back(report(name, "slope per decade d eta_r / d log10 gdot* over mean eta_r",
-                        slope / (sy / n), 0.2,
+                        slope / mean(eta), 0.2,
                         "physics.md 4.5: of order 10-30 % per decade (order of magnitude only)"));
   plot.series = {sim_s};
   write_plot(out_dir, name, "eta_r_vs_gdot.svg", plot);

@@ -586,30 +586,30 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
       res.decay_rate_ratio = -fit_line(ts, le).slope / taylor_green().energy_rate();
   }
   if (sp_.size() > 0 && scene_.walls.enabled) {
+    // one pass over the samples after the transient: eta_r and gdot_eff series, and the means of
+    // the stress by component and of the bulk phi
+    for (const auto& e : ff_.effects) res.components.emplace_back(e->type());
+    res.sigma_component.assign(res.components.size() + 1, 0.0);
+    res.virial_xz_component.assign(res.components.size(), 0.0);
+    res.components.insert(res.components.begin(), "sph_fluid");
     std::vector<double> eta, gd;
     res.min_gap = std::numeric_limits<double>::infinity();
+    double pb = 0.0;
     for (const FluidSample& q : res.series) {
       res.min_gap = std::min(res.min_gap, q.min_gap);
       if (d_.gdot * q.time < scene_.run.transient_strain || q.step == 0) continue;
       eta.push_back(q.eta_r);
       gd.push_back(q.gdot_eff);
-    }
-    for (const auto& e : ff_.effects) res.components.emplace_back(e->type());
-    res.sigma_component.assign(res.components.size() + 1, 0.0);
-    res.virial_xz_component.assign(res.components.size(), 0.0);
-    res.components.insert(res.components.begin(), "sph_fluid");
-    long n_avg = 0;
-    for (const FluidSample& q : res.series) {
-      if (d_.gdot * q.time < scene_.run.transient_strain || q.step == 0) continue;
+      pb += q.phi_bulk;
       res.sigma_component[0] += 0.5 * (q.sigma[0] + q.sigma[1]);
       for (std::size_t c = 0; c < q.sigma_by_effect.size(); ++c) {
         res.sigma_component[c + 1] += q.sigma_by_effect[c];
         res.virial_xz_component[c] += q.virial_xz_by_effect[c];
       }
-      ++n_avg;
     }
-    for (double& v : res.sigma_component) v /= std::max(1L, n_avg);
-    for (double& v : res.virial_xz_component) v /= std::max(1L, n_avg);
+    const double n_avg = static_cast<double>(std::max<std::size_t>(1, eta.size()));
+    for (double& v : res.sigma_component) v /= n_avg;
+    for (double& v : res.virial_xz_component) v /= n_avg;
     res.samples_averaged = static_cast<long>(eta.size());
     if (eta.size() >= 2) {
       const BlockAverage b =
@@ -617,14 +617,7 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
       res.eta_r = b.mean;
       res.eta_r_err = b.stderr_mean;
       res.gdot_eff = block_average(gd, 2).mean;
-      double pb = 0.0;
-      long npb = 0;
-      for (const FluidSample& q : res.series)
-        if (d_.gdot * q.time >= scene_.run.transient_strain && q.step != 0) {
-          pb += q.phi_bulk;
-          ++npb;
-        }
-      res.phi_bulk = pb / std::max(1L, npb);
+      res.phi_bulk = pb / n_avg;
     } else {
       res.eta_r = res.eta_r_err = res.gdot_eff = kNaN;
     }
