@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,17 +65,31 @@ trajectory_every = 0
   return keep.get();
 }
 
-// One sphere at the centre of a periodic cube of side L = a / a_over_L, moving at v, w. The centre
-// lies between lattice points in every direction when L/dx is even, on one when it is odd (of
-// the stokes_drag runs only a/L = 0.2 at a/dx = 3: lattice-cut volume-equivalent radius 1.028 a
-// there, against 1.063 a between lattice points at a/dx = 3 and 1.015 a at a/dx = 4).
+// One sphere in a periodic cube of side L = a / a_over_L, centred at L/2 + offset dx (offset in
+// lattice spacings), moving at v, w. With no offset the centre lies between lattice points in every
+// direction when L/dx is even, on one when it is odd (a/L = 0.2 at a/dx = 3: lattice-cut
+// volume-equivalent radius 1.028 a there, against 1.063 a between lattice points at a/dx = 3 and
+// 1.015 a at a/dx = 4).
 FluidRun* one_sphere_run(double a_over_L, int a_over_dx, const Vec3& v, const Vec3& w,
-                         const std::string& fluid_lines, std::unique_ptr<FluidRun>& keep) {
+                         const std::string& fluid_lines, std::unique_ptr<FluidRun>& keep,
+                         const Vec3& offset = Vec3::Zero()) {
   const double L = 1.0 / a_over_L;
   Spheres s;
-  s.add(Vec3(0.5 * L, 0.5 * L, 0.5 * L), 1.0, 1.0, v, w);
+  s.add(Vec3::Constant(0.5 * L) + offset / double(a_over_dx), 1.0, 1.0, v, w);
   return spheres_run(Vec3::Constant(L), s, a_over_dx, fluid_lines, keep);
 }
+
+// Offsets of the sphere's centre against the lattice (in lattice spacings) over which the Stokes
+// drag is averaged: one point in each octant of the lattice cell, octant k = (k & 1, k >> 1 & 1,
+// k >> 2 & 1) halves, the point within it from Python's random.seed(1), three random.random() per
+// octant, halved (ARCHITECTURE.md "Stokes drag averaged over placements"). The lattice cut, and
+// with it the Stokes drag along x, is even in each offset component about 0 and 1/2 (the
+// lattice's mirror planes; Stokes flow reversed under x -> -x), so the first 4 (the quadrants of
+// the lower z half) and the first 2 (the two x halves) are stratified samples of the cell too.
+const Vec3 kDragPlacements[] = {Vec3(0.0672, 0.4237, 0.3819), Vec3(0.6275, 0.2477, 0.2247),
+                                Vec3(0.3258, 0.8944, 0.0469), Vec3(0.5142, 0.9179, 0.2164),
+                                Vec3(0.3811, 0.0011, 0.7227), Vec3(0.8608, 0.1144, 0.9726),
+                                Vec3(0.4507, 0.5153, 0.5127), Vec3(0.7707, 0.9696, 0.6906)};
 
 // Morris's beta = 1 + d_c/d_f at spheres, regularised otherwise than by the scene default (d_f
 // floored at dx/2, no cap): MCF's cap beta <= 1.5, and neither floor nor cap.
@@ -87,15 +102,27 @@ struct DragRun {
   long particles = 0, steps = 0;
 };
 
-// Fixed sphere, fluid driven by a body force g along x until steady. Hasimoto's K refers to the
-// whole force per cell, F_cell = G L^3 for a mean pressure gradient G (momentum balance of the
-// cell; Zick & Homsy's eq. 4.2 as Basilisk's test spheres.c applies it): K = F_cell / (6 pi eta
-// a U), U the superficial velocity (1/L^3) sum over fluid particles of v_x / d_i (each carries
-// the volume 1/d_i). A body force rho g on the fluid alone drives the same flow as G = rho g, but
-// the sphere then feels only the hydrodynamic part, F = G V_f (the SPH force on it): G V_s, the
-// mean gradient's push on the sphere's own volume, is missing. So F_cell = F L^3 / V_f, V_f =
-// sum over fluid particles of 1/d_i (ARCHITECTURE.md "Stokes drag: the force per cell").
-DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "") {
+// Fixed sphere, fluid driven by a body force g along x. Hasimoto's K refers to the whole force per
+// cell, F_cell = G L^3 for a mean pressure gradient G (momentum balance of the cell; Zick & Homsy's
+// eq. 4.2 as Basilisk's test spheres.c applies it): K = F_cell / (6 pi eta a U), U the superficial
+// velocity (1/L^3) sum over fluid particles of v_x / d_i (each carries the volume 1/d_i). A body
+// force rho g on the fluid alone drives the same flow as G = rho g, but the sphere then feels only
+// the hydrodynamic part, F = G V_f (the SPH force on it): G V_s, the mean gradient's push on the
+// sphere's own volume, is missing. So F_cell = F L^3 / V_f, V_f = sum over fluid particles of
+// 1/d_i (ARCHITECTURE.md "Stokes drag: the force per cell").
+//
+// K is measured quasi-steadily. The periodic modes of the flow decay on (L/2 pi)^2/nu; at t_end =
+// 0.3 L^2/nu they are down to e^-12 of the impulsive start. The mean flow relaxes more slowly, on
+// tau = rho L^3 / (6 pi eta a K (1 - phi)) (the drag against the fluid's inertia: 3.2 t0 at
+// a/L = 0.2, 38 t0 at a/L = 0.1), but only by the code's drag error, since it starts at the
+// expected steady speed; and in Stokes flow the drag follows the mean speed, F = 6 pi eta a K U
+// V_f / L^3 at every instant, with the fluid's deceleration acting as a uniform gradient on the
+// fluid (again G_eff V_f on the sphere, G_eff L^3 per cell). The lag of the local flow behind the
+// slowly changing U, relative (L/2 pi)^2 / (nu tau) of the remaining relaxation (0.07 x 2 % at
+// a/L = 0.1), is below the drift reported. The momentum balance checks the state: body force on
+// the fluid = F + dP/dt, P the fluid's momentum, dP/dt differenced over the last tenth of the run.
+DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "",
+                    const Vec3& offset = Vec3::Zero()) {
   const double L = 1.0 / a_over_L;
   const double phi = 4.0 / 3.0 * kPi * a_over_L * a_over_L * a_over_L;
   // g for a sphere Reynolds number U a / nu ~ 0.05 (U superficial)
@@ -110,38 +137,36 @@ DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "
       fmt::format("body_force = [{:.17g}, 0.0, 0.0]\ninitial = \"uniform\"\ninitial_speed = "
                   "{:.17g}\n{}",
                   g, 0.05 / (1.0 - phi), lines),
-      keep);
-  // the mean flow relaxes on tau = rho L^3 / (6 pi eta a K (1 - phi)) (the drag against the
-  // fluid's inertia; 3.2 t0 at a/L = 0.2), the other periodic modes on (L/2 pi)^2/nu: run to the
-  // longer of 4 tau (e^-4: K, a ratio of two quasi-steady quantities, is then steady to
-  // ~0.2 %, reported; the force balance F = body force checks the rest) and 0.3 L^2/nu (e^-12)
-  const double nu = run->derived().nu;
-  const double tau =
-      run->derived().rho * L * L * L / (6.0 * kPi * run->derived().eta * K_ref * (1.0 - phi));
-  const double t_end = std::max(0.3 * L * L / nu, 4.0 * tau);
-  // K from F_cell and U now; balance = F / (body force on the fluid)
-  auto measure = [&](double& balance) {
+      keep, offset);
+  const double t_end = 0.3 * L * L / run->derived().nu;
+  struct Sample {
+    double K, F, P, t;
+  };
+  // K from F_cell and U now; F the SPH force on the sphere, P the fluid's momentum
+  auto sample = [&] {
     const FluidState& s = run->state();
-    double U = 0.0, vf = 0.0;
-    long nf = 0;
+    double U = 0.0, vf = 0.0, P = 0.0;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (s.is_rigid(i)) continue;
       U += s.v[i].x() / s.d[i];
       vf += 1.0 / s.d[i];
-      ++nf;
+      P += run->derived().mass * s.v[i].x();
     }
     U /= L * L * L;
     const double F = s.body_force[0].x();
-    balance = F / (nf * run->derived().mass * g);
-    return F * L * L * L / vf / (6.0 * kPi * run->derived().eta * 1.0 * U);  // a = 1
+    const double K = F * L * L * L / vf / (6.0 * kPi * run->derived().eta * 1.0 * U);  // a = 1
+    return Sample{K, F, P, run->time()};
   };
   DragRun r;
   run->advance_to(0.9 * t_end);
-  const double K90 = measure(r.balance);
+  const Sample s90 = sample();
   run->advance_to(t_end);
-  r.K = measure(r.balance);
+  const Sample s = sample();
+  const double fluid_force = static_cast<double>(run->derived().n_fluid) * run->derived().mass * g;
+  r.K = s.K;
   r.K_ref = K_ref;
-  r.drift = std::abs(r.K / K90 - 1.0);
+  r.balance = (0.5 * (s.F + s90.F) + (s.P - s90.P) / (s.t - s90.t)) / fluid_force;
+  r.drift = std::abs(s.K / s90.K - 1.0);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.particles = run->derived().n_fluid + run->derived().n_boundary;
   r.steps = run->step_count();
@@ -153,58 +178,103 @@ DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "
 std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
   const std::string name = "stokes_drag";
   std::vector<CaseResult> rows;
+  struct Resolution {
+    int a_over_dx, placements;  // the first `placements` of kDragPlacements
+  };
   struct Config {
     double a_over_L;
-    std::vector<int> res;
+    std::vector<Resolution> res;
   };
-  // quick: a/L = 0.2 at a/dx = 4, the densest array and the largest error of the three (~15 s)
-  const std::vector<Config> configs =
-      quick ? std::vector<Config>{{0.2, {4}}}
-            : std::vector<Config>{{0.2, {3, 4, 6}}, {0.125, {3, 4, 6}}, {0.1, {3, 4}}};
+  // Each K is the mean over placements of the sphere against the lattice: single placements
+  // scatter by up to 4 % at a/dx = 3 (the lattice cut's volume), the mean by ~0.8 %. Fewer
+  // placements at a/dx = 6, where the scatter is ~0.3 % and a run costs 5-15 times more.
+  // quick: a/L = 0.2 at a/dx = 4, the densest array and the largest error of the three (~1 min)
+  const std::vector<Config> configs = quick ? std::vector<Config>{{0.2, {{4, 8}}}}
+                                            : std::vector<Config>{{0.2, {{3, 8}, {4, 8}, {6, 8}}},
+                                                                  {0.125, {{3, 8}, {4, 8}, {6, 4}}},
+                                                                  {0.1, {{3, 8}, {4, 8}, {6, 2}}}};
   for (const Config& c : configs) {
-    std::vector<double> errs;
-    for (int res : c.res) {
-      const DragRun r = stokes_drag(c.a_over_L, res);
-      const double err = std::abs(r.K / r.K_ref - 1.0);
-      errs.push_back(err);
-      const std::string m = fmt::format("K / K_Hasimoto, a/L = {:g}, a/dx = {}", c.a_over_L, res);
+    std::vector<double> errs, ses;
+    for (const Resolution& res : c.res) {
+      double sum = 0.0, sum2 = 0.0, lo = 1e300, hi = -1e300, worst = 1.0, drift = 0.0;
+      double seconds = 0.0, K_ref = 0.0;
+      long particles = 0, steps = 0;
+      for (int k = 0; k < res.placements; ++k) {
+        const DragRun r = stokes_drag(c.a_over_L, res.a_over_dx, "", kDragPlacements[k]);
+        std::cerr << fmt::format(
+            "  stokes_drag a/L = {:g}, a/dx = {}, placement {}/{}: K / K_ref = {:.4f} ({} "
+            "particles, {} steps, {:.0f} s)\n",
+            c.a_over_L, res.a_over_dx, k + 1, res.placements, r.K / r.K_ref, r.particles, r.steps,
+            r.seconds);
+        K_ref = r.K_ref;
+        sum += r.K;
+        sum2 += r.K * r.K;
+        lo = std::min(lo, r.K);
+        hi = std::max(hi, r.K);
+        if (std::abs(r.balance - 1.0) > std::abs(worst - 1.0)) worst = r.balance;
+        drift = std::max(drift, r.drift);
+        seconds += r.seconds;
+        particles = std::max(particles, r.particles);
+        steps += r.steps;
+      }
+      const int n = res.placements;
+      const double mean = sum / n;
+      // standard error of the mean over placements (0 for a single one)
+      const double se = n > 1 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean) / (n - 1)) : 0.0;
+      errs.push_back(std::abs(mean / K_ref - 1.0));
+      ses.push_back(se / K_ref);
+      const std::string where = fmt::format("a/L = {:g}, a/dx = {}", c.a_over_L, res.a_over_dx);
+      const std::string m = fmt::format("K / K_Hasimoto, {}, mean of {} placements", where, n);
       const std::string detail = fmt::format(
           "fixed sphere, body-force-driven periodic flow, Re_a ~ 0.05; K_ref = {:.4f} "
           "(Hasimoto / Sangani-Acrivos, physics.md 4.1) of the force per cell F L^3 / V_f; U "
-          "superficial",
-          r.K_ref);
-      rows.push_back(costed(res == 4 ? check_rel(name, m, r.K, r.K_ref, 0.05, detail)
-                                     : report(name, m, r.K, r.K_ref, detail),
-                            r.seconds, r.particles, r.steps));
-      rows.push_back(costed(
-          check_rel(name,
-                    fmt::format("a/L = {:g}, a/dx = {}: SPH force / body force on the fluid",
-                                c.a_over_L, res),
-                    r.balance, 1.0, 0.03, "momentum balance: steady to e^-4 of the mean flow"),
-          r.seconds, r.particles, r.steps));
-      rows.push_back(costed(
-          report(name,
-                 fmt::format("a/L = {:g}, a/dx = {}: |K(t_end)/K(0.9 t_end) - 1|", c.a_over_L, res),
-                 r.drift, 0.0, "how steady the flow is at t_end"),
-          r.seconds, r.particles, r.steps));
+          "superficial; K / K_ref = {:.4f} +- {:.4f} (standard error), single placements "
+          "{:.4f} ... {:.4f}; particles per run, steps and seconds of all {} runs",
+          K_ref, mean / K_ref, se / K_ref, lo / K_ref, hi / K_ref, n);
+      rows.push_back(costed(res.a_over_dx == 4 ? check_rel(name, m, mean, K_ref, 0.05, detail)
+                                               : report(name, m, mean, K_ref, detail),
+                            seconds, particles, steps));
+      rows.push_back(report(name, fmt::format("{}: standard error of K / K_ref", where), se / K_ref,
+                            0.0,
+                            fmt::format("over the {} placements: how well they pin the mean", n)));
+      rows.push_back(check_rel(
+          name, fmt::format("{}: (F + dP/dt) / body force, worst", where), worst, 1.0, 0.03,
+          "momentum balance of the fluid: F the SPH force on the sphere, P the fluid's momentum"));
+      rows.push_back(report(name, fmt::format("{}: |K(t_end) / K(0.9 t_end) - 1|, worst", where),
+                            drift, 0.0, "how steady K is at t_end"));
     }
     if (!quick && c.a_over_L == 0.2) {
-      // the other regularisations of Morris's beta at a/dx = 4 (ARCHITECTURE.md "beta floor")
-      for (const auto& [lines, tag] : kSphereExtrapolationVariants) {
+      // the other regularisations of Morris's beta at a/dx = 4 (ARCHITECTURE.md "beta floor"),
+      // beside the scene default, for the centred placement
+      std::vector<std::pair<std::string, std::string>> variants = {{"", "scene default"}};
+      variants.insert(variants.end(), kSphereExtrapolationVariants.begin(),
+                      kSphereExtrapolationVariants.end());
+      for (const auto& [lines, tag] : variants) {
         const DragRun u = stokes_drag(c.a_over_L, 4, lines);
         rows.push_back(costed(
-            report(name, fmt::format("K / K_Hasimoto, a/L = {:g}, a/dx = 4, {}", c.a_over_L, tag),
-                   u.K, u.K_ref, "as above, fluid." + tag),
+            report(
+                name,
+                fmt::format("K / K_Hasimoto, a/L = {:g}, a/dx = 4, centred, {}", c.a_over_L, tag),
+                u.K, u.K_ref, "one placement, fluid: " + tag),
             u.seconds, u.particles, u.steps));
       }
     }
-    for (std::size_t k = 1; k < errs.size(); ++k)
-      rows.push_back(
-          report(name,
-                 fmt::format("a/L = {:g}: error a/dx {} -> {} (observed order)", c.a_over_L,
-                             c.res[k - 1], c.res[k]),
-                 std::log(errs[k - 1] / errs[k]) / std::log(double(c.res[k]) / c.res[k - 1]), 1.0,
-                 "log of the error ratio over log of the resolution ratio"));
+    for (std::size_t k = 1; k < errs.size(); ++k) {
+      const int r0 = c.res[k - 1].a_over_dx, r1 = c.res[k].a_over_dx;
+      rows.push_back(report(
+          name, fmt::format("a/L = {:g}: error a/dx {} -> {} (observed order)", c.a_over_L, r0, r1),
+          std::log(errs[k - 1] / errs[k]) / std::log(double(r1) / r0), 1.0,
+          fmt::format("log of the error ratio over log of the resolution ratio; errors {:.4f} "
+                      "+- {:.4f} -> {:.4f} +- {:.4f}",
+                      errs[k - 1], ses[k - 1], errs[k], ses[k])));
+    }
+    if (errs.size() > 1) {
+      bool falling = true;
+      for (std::size_t k = 1; k < errs.size(); ++k) falling = falling && errs[k] < errs[k - 1];
+      rows.push_back(check_true(
+          name, fmt::format("a/L = {:g}: |K / K_Hasimoto - 1| falls with resolution", c.a_over_L),
+          falling, "the placement means' errors, strictly decreasing over a/dx = 3, 4, 6"));
+    }
   }
   return rows;
 }

@@ -91,8 +91,12 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // a case that costs none of its rows shares its time among them; one that costs some leaves
+    // the rest (derived quantities, such as an observed order) without a time of their own
+    const bool any_costed =
+        std::any_of(r.begin(), r.end(), [](const CaseResult& x) { return x.wall_seconds > 0.0; });
     for (CaseResult& x : r) {
-      if (x.wall_seconds == 0.0) x.wall_seconds = secs / static_cast<double>(r.size());
+      if (!any_costed) x.wall_seconds = secs / static_cast<double>(r.size());
       rows.push_back(x);
     }
   }
@@ -104,8 +108,9 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
   for (const CaseResult& r : rows) {
     all = all && r.passed;
     std::cout << fmt::format(
-        "{:<24} {:<52} {:>13.6g} {:>13.6g} {:>10.3g} {:>6} {:>8.2f} {:>9} {:>7}\n", r.name,
-        r.metric, r.value, r.reference, r.tolerance, r.passed ? "yes" : "NO", r.wall_seconds,
+        "{:<24} {:<52} {:>13.6g} {:>13.6g} {:>10.3g} {:>6} {:>8} {:>9} {:>7}\n", r.name, r.metric,
+        r.value, r.reference, r.tolerance, r.passed ? "yes" : "NO",
+        r.wall_seconds > 0.0 ? fmt::format("{:.2f}", r.wall_seconds) : "",
         r.particles ? std::to_string(r.particles) : "", r.steps ? std::to_string(r.steps) : "");
     if (!r.detail.empty() && !r.passed) std::cout << "    " << r.detail << "\n";
   }
