@@ -125,6 +125,18 @@ if(SPHLUB_HAVE_MPL)
   add_test(NAME clients_plot COMMAND $<TARGET_FILE:sphlub> plot ${clients_dir})
   set_tests_properties(clients_plot PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run
     PASS_REGULAR_EXPRESSION "gap_shear_rates.png")
+  # the Stokes drag convergence plot of the committed full results, and its error on a bad file
+  add_test(NAME clients_plot_stokes_drag
+    COMMAND ${SPHLUB_PY} ${PROJECT_SOURCE_DIR}/scripts/plot_stokes_drag.py
+            ${PROJECT_SOURCE_DIR}/validation/results/sph_suspension_validation.json
+            --out ${CMAKE_BINARY_DIR}/stokes_drag_convergence.png)
+  set_tests_properties(clients_plot_stokes_drag PROPERTIES LABELS clients
+    PASS_REGULAR_EXPRESSION "stokes_drag_convergence.png")
+  add_test(NAME clients_plot_stokes_drag_bad_file
+    COMMAND ${SPHLUB_PY} ${PROJECT_SOURCE_DIR}/scripts/plot_stokes_drag.py
+            ${CMAKE_BINARY_DIR}/no_such_results.json)
+  set_tests_properties(clients_plot_stokes_drag_bad_file PROPERTIES LABELS clients
+    PASS_REGULAR_EXPRESSION "no_such_results.json: cannot read")
 endif()
 # `sphlub plot` on a short run of the default scene (the SPH suspension).
 set(clients_susp_dir ${CMAKE_BINARY_DIR}/clients_suspension_run)
