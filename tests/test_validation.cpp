@@ -30,4 +30,5 @@ INSTANTIATE_TEST_SUITE_P(Cases, ValidationQuick,
                                            "thinning_limits", "ld_viscosity_phi", "sph_kernel",
                                            "sph_taylor_green", "sph_couette", "sph_poiseuille",
                                            "stokes_drag", "rotating_sphere", "two_spheres_in_fluid",
-                                           "concentrated_viscosity", "mild_thickening"));
+                                           "concentrated_viscosity", "mild_thickening",
+                                           "dilute_viscosity"));

@@ -152,15 +152,16 @@ void write_plot(const std::string& out_dir, const std::string& name, const std::
 // term of Batchelor & Green for simple shear taken as known), per run [eta] = (eta_r - 1 -
 // 5.2 phi^2) / phi with phi that of the bulk slab in which gdot_eff is fitted (the volume
 // fraction of the fluid whose viscosity eta_r measures), averaged over the runs; checked
-// against Einstein's 2.5 +- 0.5. The quick variant is one packing, whose [eta] scatters about
-// as much as the tolerance; it is not in the test suite (ARCHITECTURE.md "Tests and validation").
+// against Einstein's 2.5 +- 0.5. The quick variant runs the same six packings to a strain of 1.5
+// instead of 2.5 (~8 min on 2 cores): one packing's [eta] scatters about as much as the tolerance,
+// so fewer packings would test the packing rather than the code (ARCHITECTURE.md "Tests and
+// validation").
 std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out_dir) {
   const std::string name = "dilute_viscosity";
   std::vector<CaseResult> rows;
   std::vector<SphShear> specs;
-  const std::vector<double> phis =
-      quick ? std::vector<double>{0.1} : std::vector<double>{0.05, 0.1};
-  const std::vector<long> seeds = quick ? std::vector<long>{1} : std::vector<long>{1, 2, 3};
+  const std::vector<double> phis = {0.05, 0.1};
+  const std::vector<long> seeds = {1, 2, 3};
   for (double phi : phis)
     for (long seed : seeds) {
       SphShear s;
