@@ -16,6 +16,15 @@ TEST(Statistics, MeanOfValuesAndEmpty) {
   EXPECT_TRUE(std::isnan(mean({})));
 }
 
+TEST(Statistics, StderrOfMeanHandComputed) {
+  // values 1, 2, 6: mean 3, squared deviations 4 + 1 + 9 = 14, sd^2 = 14 / 2, se = sqrt(7 / 3)
+  EXPECT_DOUBLE_EQ(stderr_of_mean({1.0, 2.0, 6.0}), std::sqrt(7.0 / 3.0));
+  // far from the origin the two-pass sum keeps its digits
+  EXPECT_NEAR(stderr_of_mean({1e9 + 1.0, 1e9 + 2.0, 1e9 + 6.0}), std::sqrt(7.0 / 3.0), 1e-6);
+  EXPECT_TRUE(std::isnan(stderr_of_mean({4.0})));
+  EXPECT_TRUE(std::isnan(stderr_of_mean({})));
+}
+
 TEST(Statistics, FitLineRecoversExactLine) {
   const std::vector<double> x{-3.5, 0.0, 0.25, 1.0, 7.0, 12.5, 1e3};
   std::vector<double> y;

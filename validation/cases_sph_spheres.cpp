@@ -17,6 +17,7 @@
 #include "io/scene.hpp"
 #include "io/sphere_files.hpp"
 #include "observables/analytic_flows.hpp"
+#include "observables/statistics.hpp"
 #include "reference/exact_resistance.hpp"
 #include "sim/fluid_run.hpp"
 #include "validation/case_util.hpp"
@@ -145,14 +146,15 @@ DragRun stokes_drag(double a_over_L, int a_over_dx, const std::string& lines = "
   // K from F_cell and U now; F the SPH force on the sphere, P the fluid's momentum
   auto sample = [&] {
     const FluidState& s = run->state();
-    double U = 0.0, vf = 0.0, P = 0.0;
+    double U = 0.0, vf = 0.0, vsum = 0.0;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
       if (s.is_rigid(i)) continue;
       U += s.v[i].x() / s.d[i];
       vf += 1.0 / s.d[i];
-      P += run->derived().mass * s.v[i].x();
+      vsum += s.v[i].x();
     }
     U /= L * L * L;
+    const double P = run->derived().mass * vsum;
     const double F = s.body_force[0].x();
     const double K = F * L * L * L / vf / (6.0 * kPi * run->derived().eta * 1.0 * U);  // a = 1
     return Sample{K, F, P, run->time()};
@@ -188,7 +190,7 @@ std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
   // Each K is the mean over placements of the sphere against the lattice: single placements
   // scatter by up to 4 % at a/dx = 3 (the lattice cut's volume), the mean by ~0.8 %. Fewer
   // placements at a/dx = 6, where the scatter is ~0.3 % and a run costs 5-15 times more.
-  // quick: a/L = 0.2 at a/dx = 4, the densest array and the largest error of the three (~1 min)
+  // quick: a/L = 0.2 at a/dx = 4, the densest array and the largest error of the three (~30 s)
   const std::vector<Config> configs = quick ? std::vector<Config>{{0.2, {{4, 8}}}}
                                             : std::vector<Config>{{0.2, {{3, 8}, {4, 8}, {6, 8}}},
                                                                   {0.125, {{3, 8}, {4, 8}, {6, 4}}},
@@ -196,8 +198,8 @@ std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
   for (const Config& c : configs) {
     std::vector<double> errs, ses;
     for (const Resolution& res : c.res) {
-      double sum = 0.0, sum2 = 0.0, lo = 1e300, hi = -1e300, worst = 1.0, drift = 0.0;
-      double seconds = 0.0, K_ref = 0.0;
+      std::vector<double> Ks;
+      double worst = 1.0, drift = 0.0, seconds = 0.0, K_ref = 0.0;
       long particles = 0, steps = 0;
       for (int k = 0; k < res.placements; ++k) {
         const DragRun r = stokes_drag(c.a_over_L, res.a_over_dx, "", kDragPlacements[k]);
@@ -207,10 +209,7 @@ std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
             c.a_over_L, res.a_over_dx, k + 1, res.placements, r.K / r.K_ref, r.particles, r.steps,
             r.seconds);
         K_ref = r.K_ref;
-        sum += r.K;
-        sum2 += r.K * r.K;
-        lo = std::min(lo, r.K);
-        hi = std::max(hi, r.K);
+        Ks.push_back(r.K);
         if (std::abs(r.balance - 1.0) > std::abs(worst - 1.0)) worst = r.balance;
         drift = std::max(drift, r.drift);
         seconds += r.seconds;
@@ -218,10 +217,9 @@ std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
         steps += r.steps;
       }
       const int n = res.placements;
-      const double mean = sum / n;
-      // standard error of the mean over placements (0 for a single one)
-      const double se = n > 1 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean) / (n - 1)) : 0.0;
-      errs.push_back(std::abs(mean / K_ref - 1.0));
+      const double m_K = mean(Ks), se = stderr_of_mean(Ks);  // every config has n >= 2
+      const auto [lo, hi] = std::minmax_element(Ks.begin(), Ks.end());
+      errs.push_back(std::abs(m_K / K_ref - 1.0));
       ses.push_back(se / K_ref);
       const std::string where = fmt::format("a/L = {:g}, a/dx = {}", c.a_over_L, res.a_over_dx);
       const std::string m = fmt::format("K / K_Hasimoto, {}, mean of {} placements", where, n);
@@ -230,9 +228,9 @@ std::vector<CaseResult> case_stokes_drag(bool quick, const std::string&) {
           "(Hasimoto / Sangani-Acrivos, physics.md 4.1) of the force per cell F L^3 / V_f; U "
           "superficial; K / K_ref = {:.4f} +- {:.4f} (standard error), single placements "
           "{:.4f} ... {:.4f}; particles per run, steps and seconds of all {} runs",
-          K_ref, mean / K_ref, se / K_ref, lo / K_ref, hi / K_ref, n);
-      rows.push_back(costed(res.a_over_dx == 4 ? check_rel(name, m, mean, K_ref, 0.05, detail)
-                                               : report(name, m, mean, K_ref, detail),
+          K_ref, m_K / K_ref, se / K_ref, *lo / K_ref, *hi / K_ref, n);
+      rows.push_back(costed(res.a_over_dx == 4 ? check_rel(name, m, m_K, K_ref, 0.05, detail)
+                                               : report(name, m, m_K, K_ref, detail),
                             seconds, particles, steps));
       rows.push_back(report(name, fmt::format("{}: standard error of K / K_ref", where), se / K_ref,
                             0.0,

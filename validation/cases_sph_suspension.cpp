@@ -211,11 +211,9 @@ std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out
   // the runs' scatter, or the block errors if those are larger
   const double n = static_cast<double>(ys.size());
   const double m = mean(ys);
-  double scatter = 0.0, block = 0.0;
-  for (double y : ys) scatter += (y - m) * (y - m);
+  double block = 0.0;
   for (double e : es) block += e * e;
-  const double err =
-      std::max(std::sqrt(block) / n, ys.size() > 1 ? std::sqrt(scatter / (n - 1) / n) : 0.0);
+  const double err = std::max(std::sqrt(block) / n, ys.size() > 1 ? stderr_of_mean(ys) : 0.0);
   rows.push_back(
       check_abs(name, fmt::format("intrinsic viscosity [eta] = {:.2f} +- {:.2f}", m, err), m, 2.5,
                 0.5, fmt::format("Einstein 2.5 (issue 5: +- 0.5); {} runs, a/dx = 4", ys.size())));

@@ -17,6 +17,15 @@ double mean(const std::vector<double>& values) {
   return sum / static_cast<double>(values.size());
 }
 
+double stderr_of_mean(const std::vector<double>& values) {
+  const std::size_t n = values.size();
+  if (n < 2) return kNaN;
+  const double m = mean(values);
+  double ss = 0.0;
+  for (double v : values) ss += (v - m) * (v - m);
+  return std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n));
+}
+
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) {
     throw std::invalid_argument("fit_line: x and y differ in length (" + std::to_string(x.size()) +

@@ -11,6 +11,10 @@ namespace sphlub {
 // Arithmetic mean; NaN for an empty vector.
 double mean(const std::vector<double>& values);
 
+// Standard error of the mean of independent values: the sample standard deviation (n - 1
+// normalised, centred two-pass sum) over sqrt(n); NaN for fewer than two values.
+double stderr_of_mean(const std::vector<double>& values);
+
 struct LineFit {
   double slope;
   double intercept;
