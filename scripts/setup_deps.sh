@@ -8,7 +8,9 @@ PKGS=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-dev li
       lammps liblammps-dev libopenmm-dev libopenmm-plugins
       # clients of the run outputs (tests/clients/, `sphlub plot`): h5py, MDAnalysis, ParaView
       # under Xvfb, matplotlib; Debian's /usr/bin/python3
-      python3-h5py python3-mdanalysis python3-paraview xvfb xauth python3-matplotlib)
+      python3-h5py python3-mdanalysis python3-paraview xvfb xauth python3-matplotlib
+      # the studies' campaign workflow (studies/Snakefile)
+      snakemake)
 missing=()
 for p in "${PKGS[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

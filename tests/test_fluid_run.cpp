@@ -128,6 +128,8 @@ TEST(FluidScene, BadInputNamesTheKey) {
   expect_error(std::string(kFluid) + "[walls]\nenabled = true\n",
                {"box.periodic=[true, true, false]", "fluid.initial=taylor_green"}, "fluid.initial",
                "periodic");
+  expect_error(kFluid, {"fluid.reynolds=0.1"}, "fluid.reynolds", "walls");
+  expect_error(kFluid, {"fluid.reynolds=-1"}, "fluid.reynolds", "");
   // without the fluid, no spheres is an error too
   expect_error(kFluid, {"fluid.enabled=false", "integrator.dt=0.01"}, "spheres.source",
                "nothing to simulate");
@@ -164,6 +166,18 @@ TEST(FluidScene, TimeStepCriteria) {
   FluidRun w(load_scene("sph_couette", {"fluid.kernel=wendland_c2", "fluid.eos=tait"}));
   EXPECT_NEAR(w.derived().h, 0.2, 1e-15);
   EXPECT_NEAR(w.derived().c, 10.0, 1e-12);
+}
+
+// fluid.reynolds sets rho = Re_p eta0 / (gdot a^2) from the nominal rate, so a rate sweep keeps
+// Re_p without a hand-computed density per rate
+TEST(FluidScene, ReynoldsSetsTheDensity) {
+  for (double gs : {1.13, 113.0}) {
+    FluidRun run(load_scene("sph_couette", {"fluid.reynolds=0.1",
+                                            "walls.gdot_star=" + std::to_string(gs)}));
+    const FluidDerived& d = run.derived();
+    EXPECT_NEAR(d.rho * d.gdot / d.eta, 0.1, 1e-14);
+    EXPECT_NEAR(d.gdot, gs / (6.0 * kPi), 1e-12 * gs);
+  }
 }
 
 TEST(FluidScene, TaitWendlandAndMorrisRunTheVortex) {

@@ -62,7 +62,7 @@ Lubrication make_lub(const std::string& model, const std::string& form = "full")
 }  // namespace
 
 TEST(Lubrication, NewtonThirdLawAndWallBalance) {
-  for (const char* model : {"squeeze", "squeeze+log", "ball_melrose"}) {
+  for (const char* model : {"squeeze", "squeeze+log", "translational", "ball_melrose"}) {
     for (bool walls : {false, true}) {
       Config c = random_config(3, walls);
       ForceComponent fc;
@@ -113,6 +113,60 @@ TEST(Lubrication, RigidMotionGivesNoForce) {
   }
 }
 
+// The group's translational form (physics.md 3.1, "JNNFM Eq. 5"), equal spheres: F_i =
+// -6 pi eta [(a^2/4)/h + (9a/40) ln(a/h)] (e.v) e - 6 pi eta (a/6) ln(a/h) [v - (e.v) e] with v the
+// centre-velocity difference; spins enter nowhere and no torque results. One sweep over disjoint
+// pairs is the exact backward Euler of each pair: v_n / (1 + A), v_t / (1 + B).
+TEST(Lubrication, TranslationalIsTheGroupsCentreVelocityForm) {
+  Config c = random_config(23, false);
+  for (std::size_t i = 0; i < c.s.size(); ++i) c.s.omega[i] = Vec3(0.7, -1.3, 2.1) * (i + 1.0);
+  Lubrication lub = make_lub("translational");
+  EXPECT_FALSE(lub.uses_rotation());
+  ForceComponent fc;
+  fc.reset(c.s.size());
+  lub.compute(c.geo, c.s, c.pairs, fc);
+  int checked = 0;
+  for (const IndexPair& p : c.pairs) {
+    const double a = c.s.radius[p.i];
+    if (a != c.s.radius[p.j]) continue;
+    const Vec3 d = c.geo.box.min_image(c.s.x[p.i] - c.s.x[p.j]);
+    const double h = d.norm() - 2.0 * a;
+    if (!(h < 0.5)) continue;
+    const double hf = std::max(h, 1e-4);
+    const Vec3 e = d.normalized(), v = c.s.v[p.i] - c.s.v[p.j];
+    const double L = std::max(0.0, std::log(a / hf));
+    const Vec3 vn = e.dot(v) * e;
+    const Vec3 ref = -6.0 * kPi * ((a * a / 4.0) / hf + (9.0 * a / 40.0) * L) * vn -
+                     6.0 * kPi * (a / 6.0) * L * (v - vn);
+    EXPECT_LT((fc.force[p.i] - ref).norm(), 1e-12 * ref.norm()) << p.i;
+    EXPECT_EQ(fc.torque[p.i].norm(), 0.0);
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+  for (double dt : {1e-3, 1.0, 1e3}) {
+    Spheres s = c.s;
+    lub.prepare(c.geo, s, c.pairs);
+    ForceComponent f2;
+    f2.reset(s.size());
+    lub.sweep(c.geo, s, dt, dt, f2);
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 d = c.geo.box.min_image(c.s.x[p.i] - c.s.x[p.j]);
+      const double ai = c.s.radius[p.i], aj = c.s.radius[p.j];
+      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
+      const double mr = c.s.mass[p.i] * c.s.mass[p.j] / (c.s.mass[p.i] + c.s.mass[p.j]);
+      const Vec3 e = d.normalized(), v = c.s.v[p.i] - c.s.v[p.j], vn = e.dot(v) * e;
+      const Vec3 ref = vn / (1.0 + dt * k.sq / mr) + (v - vn) / (1.0 + dt * k.sh / mr);
+      EXPECT_LT((s.v[p.i] - s.v[p.j] - ref).norm(), 1e-12 * (1.0 + v.norm())) << dt;
+      EXPECT_EQ((s.omega[p.i] - c.s.omega[p.i]).norm(), 0.0);
+    }
+  }
+  // correction form: the tangential term only below h_cut / 4, zero at the cut-offs
+  Lubrication corr = make_lub("translational", "correction");
+  EXPECT_EQ(corr.pair_coefficients(0.2, 1.0, 1.0).sh, 0.0);
+  EXPECT_GT(corr.pair_coefficients(0.1, 1.0, 1.0).sh, 0.0);
+  EXPECT_EQ(corr.pair_coefficients(0.1, 1.0, 1.0).pu, 0.0);
+}
+
 TEST(Lubrication, CorrectionVanishesAtCutoff) {
   Lubrication lub = make_lub("ball_melrose", "correction");
   const PairCoefficients at = lub.pair_coefficients(0.5 - 1e-12, 1.0, 1.0);
@@ -126,7 +180,7 @@ TEST(Lubrication, CorrectionVanishesAtCutoff) {
 }
 
 TEST(Lubrication, ImplicitSweepConservesMomentumAndNeverAddsEnergy) {
-  for (const char* model : {"squeeze", "squeeze+log", "ball_melrose"}) {
+  for (const char* model : {"squeeze", "squeeze+log", "translational", "ball_melrose"}) {
     for (double dt : {1e-6, 1e-3, 1.0, 1e3}) {
       Config c = random_config(11, false);
       Lubrication lub = make_lub(model);
@@ -180,7 +234,7 @@ TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
 }
 
 TEST(Lubrication, SmallStepImpulseMatchesExplicitForce) {
-  for (const char* model : {"squeeze", "ball_melrose"}) {
+  for (const char* model : {"squeeze", "translational", "ball_melrose"}) {
     for (bool walls : {false, true}) {
       Config c = random_config(13, walls);
       Lubrication lub = make_lub(model);

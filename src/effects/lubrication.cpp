@@ -27,6 +27,8 @@ Lubrication::Lubrication(const LubricationParams& p, const SolventRheology& rheo
     model_ = Model::kSqueeze;
   } else if (p.model == "squeeze+log") {
     model_ = Model::kSqueezeLog;
+  } else if (p.model == "translational") {
+    model_ = Model::kTranslational;
   } else {
     model_ = Model::kBallMelrose;
   }
@@ -42,6 +44,7 @@ PairCoefficients Lubrication::raw_pair(double h, double ai, double aj) const {
     if (model_ == Model::kSqueeze) return c;
     const double L = log_inv(h / ai);
     c.sq += 6.0 * kPi * ai * (9.0 / 40.0) * L;
+    if (model_ == Model::kTranslational) c.sh = kPi * ai * L;
     if (model_ == Model::kBallMelrose) {
       c.sh = kPi * ai * L;
       c.pu = 8.0 * kPi * ai * ai * ai * (3.0 / 160.0) * L;
@@ -57,8 +60,9 @@ PairCoefficients Lubrication::raw_pair(double h, double ai, double aj) const {
   if (model_ == Model::kSqueeze) return c;
   const double L = log_inv(xi);
   c.sq += 6.0 * kPi * ai * (l * (1.0 + 7.0 * l + l * l) / (5.0 * lp * lp * lp)) * L;
-  if (model_ == Model::kBallMelrose) {
+  if (model_ == Model::kTranslational || model_ == Model::kBallMelrose)
     c.sh = 6.0 * kPi * 0.5 * (ai * shear_g(l) + aj * shear_g(1.0 / l)) * L;
+  if (model_ == Model::kBallMelrose) {
     const double a_eff = 2.0 * ai * aj / (ai + aj);
     c.pu = 8.0 * kPi * a_eff * a_eff * a_eff * (3.0 / 160.0) * L;
   }
@@ -71,7 +75,8 @@ PairCoefficients Lubrication::raw_wall(double h, double a) const {
   if (model_ == Model::kSqueeze) return c;
   const double L = std::max(0.0, std::log(a / h));
   c.sq += 6.0 * kPi * a * 0.2 * L;
-  if (model_ == Model::kBallMelrose) c.sh = 6.0 * kPi * a * (8.0 / 15.0) * L;
+  if (model_ == Model::kTranslational || model_ == Model::kBallMelrose)
+    c.sh = 6.0 * kPi * a * (8.0 / 15.0) * L;
   return c;
 }
 

@@ -7,6 +7,10 @@
 //                  surface velocity, pump a_pu = 8 pi eta a^3 (3/160) ln(1/xi) on the tangential
 //                  relative spin, with the torques T = x_l x F: exactly LAMMPS `pair lubricate`
 //                  flaglog=1 for equal spheres (Ball & Melrose, Physica A 247, 444 (1997)).
+//   "translational" squeeze+log plus the shear term a_sh on the tangential part of the CENTRE
+//                  velocity difference v_i - v_j; no spin enters and no torque results. This is
+//                  the research group's form (MCF and LD codes, "JNNFM Eq. 5", physics.md 3.1-3.2;
+//                  Decision 6 in docs/ARCHITECTURE.md): used by the SPH studies.
 // g1 = 2 l^2/(1+l)^3, g2 = l(1+7l+l^2)/(5(1+l)^3), shear g = (4/15) l (2+l+2l^2)/(1+l)^3,
 // l = a_j/a_i, xi = 2h/(a_i+a_j) (Jeffrey & Onishi, JFM 139, 261 (1984)); for unequal spheres the
 // shear coefficient is symmetrised (mean of i->j and j->i) and the pump term uses a = 2 a_i a_j /
@@ -42,7 +46,8 @@ struct LubricationParams {
 
   template <class V>
   void visit(V& v) {
-    v.choice("model", model, {"squeeze", "squeeze+log", "ball_melrose"}, "resistance terms kept");
+    v.choice("model", model, {"squeeze", "squeeze+log", "translational", "ball_melrose"},
+             "resistance terms kept");
     v.choice("form", form, {"full", "correction"},
              "full lubrication, or a correction with the cut-off value subtracted");
     v.number("h_cut", h_cut, "a", "outer cut-off: surface gap below which the pair interacts",
@@ -63,7 +68,7 @@ struct PairCoefficients {
 
 class Lubrication final : public ImplicitPairEffect {
  public:
-  enum class Model { kSqueeze, kSqueezeLog, kBallMelrose };
+  enum class Model { kSqueeze, kSqueezeLog, kTranslational, kBallMelrose };
 
   Lubrication(const LubricationParams& p, const SolventRheology& rheology);
 

@@ -80,5 +80,9 @@ inline double shear_rate_from_star(double gdot_star, double eta0) {
 inline double shear_rate_to_star(double gdot, double eta0) {
   return 6.0 * kPi * eta0 * gdot;
 }
+// How describe, summaries and plots state the convention (one voice: README "Units").
+inline constexpr const char* kShearRateConvention =
+    "gdot* = 6 pi eta0 a^2 gdot / F0; the seed paper's numbers (gdot*_in,max = 113, gdot_c* = 10 "
+    "gdot*_in,max) are read in this convention as they stand, no factor pi (physics.md Decision 2)";
 
 }  // namespace sphlub

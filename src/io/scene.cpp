@@ -169,6 +169,11 @@ void check_fluid_scene(const Scene& sc, const std::string& file) {
                                    "xyz"[k], sc.box.length[k], f.dx, cells));
     }
   }
+  if (f.reynolds > 0.0 && !(sc.walls.enabled && sc.walls.gdot_star > 0.0)) {
+    throw InputError(file, "fluid.reynolds",
+                     "Re_p = rho gdot a^2 / eta0 sets the density from the applied shear rate: it "
+                     "needs walls.enabled = true and walls.gdot_star > 0 (or set fluid.density)");
+  }
   if (f.initial == "taylor_green" && sc.walls.enabled) {
     throw InputError(file, "fluid.initial", "taylor_green needs a fully periodic box (no walls)");
   }

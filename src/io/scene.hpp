@@ -111,6 +111,7 @@ struct FluidSceneParams {
   double rc_over_dx = 4.0;
   std::string kernel = "quintic";
   double density = 1.0;
+  double reynolds = 0.0;
   double mach = 0.1;
   double sound_speed = 0.0;
   std::string eos = "linear";
@@ -138,6 +139,11 @@ struct FluidSceneParams {
     v.choice("kernel", kernel, {"quintic", "wendland_c2"},
              "quintic spline (support 3h) or Wendland C2 (support 2h)");
     v.number("density", density, "eta0^2/(F0 a^2)", "fluid mass density rho", Range::positive());
+    v.number("reynolds", reynolds, "1",
+             "particle Reynolds number Re_p = rho gdot a^2 / eta0 with the nominal gdot = 2 V_w / "
+             "L_z: when > 0 it sets rho (and the spheres' mass) and density is ignored, so a rate "
+             "sweep keeps Re_p fixed",
+             Range::non_negative());
     v.number("mach", mach, "1",
              "sound speed c = U_ref / mach (U_ref: wall speed, initial speed or the Poiseuille "
              "centre-line speed, the largest); ignored when sound_speed > 0",

@@ -63,11 +63,12 @@ FluidRun::FluidRun(const Scene& scene) : scene_(scene) {
   d.dx = f.dx;
   d.support = f.rc_over_dx * f.dx;
   d.h = d.support / (f.kernel == "quintic" ? QuinticSpline::kSupportInH : WendlandC2::kSupportInH);
-  d.rho = f.density;
   d.eta = scene_.solvent.eta0;
-  d.nu = d.eta / d.rho;
   d.wall_speed = walls ? geo.walls.speed : 0.0;
   d.gdot = walls ? geo.nominal_shear_rate() : 0.0;
+  // Re_p = rho gdot a^2 / eta0 with a = 1 (the length unit)
+  d.rho = f.reynolds > 0.0 ? f.reynolds * d.eta / d.gdot : f.density;
+  d.nu = d.eta / d.rho;
   d.wall_layers = walls ? static_cast<long>(std::ceil(d.support / f.dx - 1e-9)) : 0;
   const Vec3 L = scene_.box.length;
   const double skin = f.skin_over_dx * f.dx;
@@ -653,6 +654,9 @@ std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const 
     r.push_back({"a/dx (sphere radius in lattice spacings)", g(sp_.max_radius() / d.dx)});
     r.push_back({"sphere motion", prescribed_ ? "prescribed" : "free rigid bodies"});
     r.push_back({"gdot (nominal 2 V_w / L_z) [F0/(eta0 a^2)]", g(d.gdot)});
+    r.push_back({"gdot* = 6 pi eta0 a^2 gdot / F0", g(shear_rate_to_star(d.gdot, d.eta))});
+    r.push_back({"gdot* convention", kShearRateConvention});
+    r.push_back({"Re_p = rho gdot a^2 / eta0", g(d.rho * d.gdot / d.eta)});
   }
   r.push_back({"kernel h, support r_c [a]", fmt::format("{:.6g}, {:.6g}", d.h, d.support)});
   r.push_back({"rho_ref = m d_lattice [eta0^2/(F0 a^2)]", g(d.rho_ref)});

@@ -79,6 +79,7 @@ std::vector<std::pair<std::string, std::string>> derived_rows(const Simulation& 
   r.push_back({"phi (volume fraction)", fmt::format("{:.6g}", d.phi)});
   r.push_back({"gdot (nominal 2 V_w / L_z) [F0/(eta0 a^2)]", fmt::format("{:.6g}", d.gdot)});
   r.push_back({"gdot* = 6 pi eta0 a^2 gdot / F0", fmt::format("{:.6g}", d.gdot_star)});
+  r.push_back({"gdot* convention", kShearRateConvention});
   r.push_back({"V_w (wall speed) [a F0/(eta0 a^2)]", fmt::format("{:.6g}", d.wall_speed)});
   r.push_back({"dt [eta0 a^2/F0]", fmt::format("{:.6g}", d.dt)});
   r.push_back({"steps", fmt::format("{}", d.steps)});
