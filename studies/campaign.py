@@ -66,6 +66,9 @@ class Campaign:
     targets: dict = field(default_factory=dict)  # target name -> list of pids
 
     def add(self, target: str, p: Point) -> None:
+        modes = self.cfg.get("modes")
+        if modes and p.mode not in modes:  # e.g. --config modes=[ld]: one mode's campaign
+            return
         self.points.setdefault(p.pid, p)
         lst = self.targets.setdefault(target, [])
         if p.pid not in lst:

@@ -150,3 +150,31 @@ if(SPHLUB_HAVE_MPL)
   set_tests_properties(clients_plot_suspension PROPERTIES LABELS clients
     FIXTURES_REQUIRED clients_suspension_run PASS_REGULAR_EXPRESSION "profiles.png")
 endif()
+
+# The studies' campaign workflow (studies/Snakefile, issue 15): unit tests of the campaign
+# definition and analysis, a dry run of the whole campaign (the DAG builds, every point is
+# scheduled), and a tiny end-to-end study (seconds of simulation) with a resumed point.
+add_test(NAME studies_analysis
+         COMMAND ${SPHLUB_PY} ${CMAKE_SOURCE_DIR}/studies/tests/test_studies.py)
+set_tests_properties(studies_analysis PROPERTIES LABELS studies TIMEOUT 120)
+find_program(SPHLUB_SNAKEMAKE snakemake)
+if(SPHLUB_SNAKEMAKE)
+  set(studies_dir ${CMAKE_BINARY_DIR}/studies_test)
+  add_test(NAME studies_dry_run
+           COMMAND ${SPHLUB_SNAKEMAKE} -s ${CMAKE_SOURCE_DIR}/studies/Snakefile -n --quiet
+                   --directory ${studies_dir}/dry
+                   --config runs=${studies_dir}/dry/runs results=${studies_dir}/dry/results
+                   -- all)
+  set_tests_properties(studies_dry_run PROPERTIES LABELS studies TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "point +1[0-9][0-9] ")
+  add_test(NAME studies_tiny
+           COMMAND bash ${CMAKE_SOURCE_DIR}/studies/tests/run_tiny.sh $<TARGET_FILE:sphlub>
+                   ${studies_dir}/tiny)
+  set_tests_properties(studies_tiny PROPERTIES LABELS studies TIMEOUT 600
+                       PASS_REGULAR_EXPRESSION "studies_tiny: ok")
+else()
+  # the setup script installs Debian's snakemake: its absence is a broken setup, not a skip
+  add_test(NAME studies_snakemake_missing
+           COMMAND ${CMAKE_COMMAND} -E echo "snakemake not found: run scripts/setup_deps.sh")
+  set_tests_properties(studies_snakemake_missing PROPERTIES WILL_FAIL TRUE LABELS studies)
+endif()

@@ -31,4 +31,4 @@ INSTANTIATE_TEST_SUITE_P(Cases, ValidationQuick,
                                            "sph_taylor_green", "sph_couette", "sph_poiseuille",
                                            "stokes_drag", "rotating_sphere", "two_spheres_in_fluid",
                                            "concentrated_viscosity", "mild_thickening",
-                                           "dilute_viscosity"));
+                                           "dilute_viscosity", "sph_thinning"));

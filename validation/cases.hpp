@@ -25,6 +25,7 @@ std::vector<CaseResult> case_two_spheres_in_fluid(bool quick, const std::string&
 std::vector<CaseResult> case_dilute_viscosity(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::string& out_dir);
 std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_dir);
+std::vector<CaseResult> case_sph_thinning(bool quick, const std::string& out_dir);
 
 // A row: passed = |value - reference| <= tolerance.
 CaseResult check_abs(const std::string& name, const std::string& metric, double value,

@@ -39,6 +39,11 @@ struct SphShear {
   int a_over_dx = 4;
   double strain = 3.0, transient = 1.0;
   double tau_inv = 0.0;  // repulsion range [a] (0: the scene's, 1e-2 a)
+  // the studies' model (issue 15) when set: lubrication model and floor, thinning solvent
+  std::string lub_model;        // "" = the scene's (squeeze+log)
+  double h_min = 0.0;           // a (0: the scene's, 1e-3 a)
+  double gdot_c_star = 0.0;     // > 0: power_law_cutoff solvent with this gdot_c*
+  double m = 0.0;               // its slope
 };
 
 std::vector<std::string> sph_overrides(const SphShear& s) {
@@ -54,13 +59,23 @@ std::vector<std::string> sph_overrides(const SphShear& s) {
       fmt::format("run.transient_strain={:.17g}", s.transient),
       "output.progress_interval=30"};
   if (s.tau_inv > 0.0) o.push_back(fmt::format("repulsion.tau_inv={:.17g}", s.tau_inv));
+  if (!s.lub_model.empty()) o.push_back("lubrication.model=" + s.lub_model);
+  if (s.h_min > 0.0) o.push_back(fmt::format("lubrication.h_min={:.17g}", s.h_min));
+  if (s.gdot_c_star > 0.0) {
+    o.push_back("solvent.rheology=power_law_cutoff");
+    o.push_back(fmt::format("solvent.gdot_c_star={:.17g}", s.gdot_c_star));
+    o.push_back(fmt::format("solvent.m={:.17g}", s.m));
+  }
   return o;
 }
 
 std::string tag_of(const SphShear& s) {
-  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}{}", s.phi,
-                     s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain,
-                     s.tau_inv > 0.0 ? fmt::format("_tau{:g}", s.tau_inv) : "");
+  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}{}{}{}{}",
+                     s.phi, s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain,
+                     s.tau_inv > 0.0 ? fmt::format("_tau{:g}", s.tau_inv) : "",
+                     s.lub_model.empty() ? "" : "_" + s.lub_model,
+                     s.h_min > 0.0 ? fmt::format("_hmin{:g}", s.h_min) : "",
+                     s.gdot_c_star > 0.0 ? fmt::format("_gc{:g}_m{:g}", s.gdot_c_star, s.m) : "");
 }
 
 struct SphShearResult {
@@ -370,6 +385,58 @@ std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_
                         "physics.md 4.5: of order 10-30 % per decade (order of magnitude only)"));
   plot.series = {sim_s};
   write_plot(out_dir, name, "eta_r_vs_gdot.svg", plot);
+  return rows;
+}
+
+// A thinning solvent in the SPH suspension (issue 15): phi = 0.4, box 8 a, gdot*_in = 113 with
+// gdot_c* = gdot*_in (gdot_c*/gdot*_in,max = 1, m = 0.35: most lubricated gaps are past gdot_c),
+// the studies' model (translational lubrication, docs/ARCHITECTURE.md Decision 6; h_min = 1e-4 a;
+// tau^-1 = 1e-3 a), against the Newtonian run of the same packing. The thinning factor
+// eta(gdot_loc)/eta0 scales the lubrication correction only (the SPH solvent stays Newtonian,
+// physics.md 3.6 (iv)), so the check is that it lowers eta_r by more than 3 combined standard
+// errors; the fraction of gap samples above gdot_c is reported. Criterion fixed before the run.
+std::vector<CaseResult> case_sph_thinning(bool quick, const std::string& out_dir) {
+  const std::string name = "sph_thinning";
+  std::vector<CaseResult> rows;
+  SphShear base;
+  base.phi = 0.4;
+  base.seed = 1;
+  base.gdot_star = 113.0;
+  base.tau_inv = 1e-3;
+  base.lub_model = "translational";
+  base.h_min = 1e-4;
+  base.strain = quick ? 2.0 : 4.0;
+  base.transient = 0.5;
+  SphShear thin = base;
+  thin.gdot_c_star = 113.0;
+  thin.m = 0.35;
+  const SphShearResult& n = run_sph_shear(name, base, out_dir);
+  const SphShearResult& t = run_sph_shear(name, thin, out_dir);
+  const double gdot_c = thin.gdot_c_star / (6.0 * kPi);
+  for (const auto* x : {&n, &t}) {
+    std::size_t above = 0;
+    for (const GapSample& g : x->r.gap_samples) above += g.gdot_loc > gdot_c ? 1 : 0;
+    const double frac =
+        x->r.gap_samples.empty() ? 0.0 : static_cast<double>(above) / x->r.gap_samples.size();
+    const bool thinning = x == &t;
+    rows.push_back(costed_run(
+        report(name,
+               fmt::format("{}: eta_r {:.3f}+-{:.3f}", thinning ? "thinning" : "Newtonian",
+                           x->r.eta_r, x->r.eta_r_err),
+               x->r.eta_r, 0.0,
+               fmt::format("{:.1f} % of {} gap samples above gdot_c* = 113; {}", 100.0 * frac,
+                           x->r.gap_samples.size(), run_detail(thinning ? thin : base, *x))),
+        *x));
+  }
+  const double diff = n.r.eta_r - t.r.eta_r;
+  const double err = std::hypot(n.r.eta_r_err, t.r.eta_r_err);
+  CaseResult c = check_true(
+      name, "thinning lowers eta_r by more than 3 combined standard errors", diff > 3.0 * err,
+      fmt::format("eta_r(Newtonian) - eta_r(thinning) = {:.3f} = {:.1f} sigma ({:.1f} %)", diff,
+                  diff / err, 100.0 * diff / n.r.eta_r));
+  c.value = diff / err;
+  c.reference = 3.0;
+  rows.push_back(c);
   return rows;
 }
 

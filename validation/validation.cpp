@@ -51,6 +51,9 @@ const std::vector<ValidationCase>& validation_cases() {
        &case_concentrated_viscosity},
       {"mild_thickening", "SPH suspension, phi = 0.4, gdot* over two decades: non-decreasing",
        &case_mild_thickening},
+      {"sph_thinning",
+       "SPH suspension, phi = 0.4: a thinning solvent (gdot_c* = gdot*_in) lowers eta_r by > 3 sigma",
+       &case_sph_thinning},
   };
   return cases;
 }

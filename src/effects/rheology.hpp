@@ -80,6 +80,10 @@ inline double shear_rate_from_star(double gdot_star, double eta0) {
 inline double shear_rate_to_star(double gdot, double eta0) {
   return 6.0 * kPi * eta0 * gdot;
 }
+// describe's note for the power_law_cutoff solvent (the sign of the seed's law).
+inline constexpr const char* kThinningLawNote =
+    "note: thinning law eta = eta0 (gdot/gdot_c)^(-m) above gdot_c (physics.md Decision 1: the "
+    "seed prints +m, which would thicken)\n";
 // How describe, summaries and plots state the convention (one voice: README "Units").
 inline constexpr const char* kShearRateConvention =
     "gdot* = 6 pi eta0 a^2 gdot / F0; the seed paper's numbers (gdot*_in,max = 113, gdot_c* = 10 "

@@ -657,6 +657,9 @@ std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const 
     r.push_back({"gdot* = 6 pi eta0 a^2 gdot / F0", g(shear_rate_to_star(d.gdot, d.eta))});
     r.push_back({"gdot* convention", kShearRateConvention});
     r.push_back({"Re_p = rho gdot a^2 / eta0", g(d.rho * d.gdot / d.eta)});
+    if (scene_.solvent.rheology != "newtonian" && d.gdot > 0.0)
+      r.push_back({"gdot_c*/gdot*",
+                   g(scene_.solvent.gdot_c_star / shear_rate_to_star(d.gdot, d.eta))});
   }
   r.push_back({"kernel h, support r_c [a]", fmt::format("{:.6g}, {:.6g}", d.h, d.support)});
   r.push_back({"rho_ref = m d_lattice [eta0^2/(F0 a^2)]", g(d.rho_ref)});
@@ -723,6 +726,7 @@ std::string FluidRun::describe_text() const {
                         sc.fluid.sphere_extrapolation, sc.fluid.sphere_beta_max,
                         sc.fluid.sphere_floor_over_dx)
           : "");
+  if (sp_.size() > 0 && sc.solvent.rheology == "power_law_cutoff") o << kThinningLawNote;
   o << sections_text(fluid_sections(sc));
   o << "time step: " << (sc.integrator.dt > 0.0 ? "integrator.dt" : "min of the criteria below")
     << ", shortened so that whole steps end at the run time\n";

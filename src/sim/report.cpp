@@ -116,9 +116,7 @@ std::string describe_text(const Simulation& sim) {
        "eta0 a^2/F0\n";
   o << "mode: lubrication dynamics (spheres without an explicit fluid)\n";
   if (sc.solvent.rheology == "power_law_cutoff") {
-    o << "note: thinning law eta = eta0 (gdot/gdot_c)^(-m) above gdot_c (physics.md Decision 1: "
-         "the "
-         "seed prints +m, which would thicken)\n";
+    o << kThinningLawNote;
   }
   o << sections_text(sections(sim));
   o << "fields allocated: " << fields_text(sim) << "\n";

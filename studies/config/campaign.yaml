@@ -7,6 +7,7 @@ results: studies/results      # aggregated tables and figures
 scenes:
   ld: studies/scenes/ld.toml
   sph: studies/scenes/sph.toml
+modes: [ld, sph]              # --config modes=[ld]: the lubrication-dynamics points only
 threads: {ld: 1, sph: 2}      # OMP threads (and Slurm cpus) per point
 gdot_in_max: 113.0            # the seed's gdot*_in,max; gdot_c* = ratio * gdot_in_max
 rates: [0.113, 0.357, 1.13, 3.57, 11.3, 35.7, 113.0]   # 7 rates, half a decade apart

@@ -11,7 +11,7 @@
 - Writes DIR/point.json: the point's parameters, eta_r with its block-average error, gdot_eff,
   strain, stress by component, gap statistics for Fig. 2 (fraction of lubricated pairs above
   gdot_c = 10 gdot*_in,max, smallest gaps, quantiles, a 2-D histogram), cost and provenance
-  (commit, sphlub version, date, command); and DIR/gaps.csv, a subsample of at most 4000
+  (commit, sphlub version, date, command); and DIR/gaps.csv, a subsample of at most 2500
   (s, gdot_loc) pairs for the scatter plot. Large files (trajectory, checkpoint, the full gap
   samples) are removed once the point is reduced; summary.json and timeseries.csv stay.
 Exit status: that of sphlub when it fails (the workflow then marks the point incomplete).
@@ -84,7 +84,8 @@ def results_of(summary: dict, mode: str) -> dict:
             "eta_r_by_component": r.get("eta_r_by_component"),
             "virial_eta_r_by_effect": r.get("virial_eta_r_by_effect"),
             "density_deviation_max": r.get("density_deviation_max"),
-            "n_spheres": derived.get("spheres (boundary particles)"),
+            "n_spheres": int(str(derived.get("spheres (boundary particles)", "0")).split()[0]),
+            "n_boundary_particles": derived.get("spheres (boundary particles)"),
         }
     return {
         "eta_r": summary["eta_r"], "eta_r_err": summary["eta_r_err"],
@@ -146,14 +147,14 @@ def main() -> int:
     gaps = gapstats.summarise(s, loc_over_max, threshold=10.0)
     rng = random.Random(12345)
     idx = list(range(len(s)))
-    if len(idx) > 4000:
-        idx = sorted(rng.sample(idx, 4000))
+    if len(idx) > 2500:
+        idx = sorted(rng.sample(idx, 2500))
     with open(out / "gaps.csv", "w") as g:
         g.write("# subsample of the lubricated pairs' gap samples after the transient; "
                 "s in a, gdot_loc over gdot*_in,max (gdot_loc = (9/8)(|n.v|/s) sqrt(3a'/(2s)))\n")
         g.write("s,gdot_loc_over_gdot_in_max\n")
         for i in idx:
-            g.write(f"{s[i]:.6e},{loc_over_max[i]:.6e}\n")
+            g.write(f"{s[i]:.4e},{loc_over_max[i]:.4e}\n")
 
     core = sum(c["core_seconds"] for c in cost["chunks"])  # every chunk, failed ones too
     point = {
@@ -172,7 +173,8 @@ def main() -> int:
     if not (math.isfinite(res["eta_r"]) and math.isfinite(res["eta_r_err"])):
         print(f"run_point: {out}: eta_r is not finite", file=sys.stderr)
         return 3
-    for big in ("trajectory.h5", "trajectory.xdmf", "checkpoint.h5", "gap_samples.csv"):
+    for big in ("trajectory.h5", "trajectory.xdmf", "checkpoint.h5", "gap_samples.csv",
+                "gap_shear_rates.svg"):
         (out / big).unlink(missing_ok=True)
     tmp = out / "point.json.tmp"
     tmp.write_text(compact_json(point) + "\n")

@@ -1,0 +1,293 @@
+#!/usr/bin/env python3
+"""Draws one target's figure (PNG) from its table, laid out like the seed paper's.
+
+    figures.py --target fig3_top --table studies/results/fig3_top.json --runs studies/runs \
+               --png studies/results/fig3_top.png
+
+fig2: gdot*_loc/gdot*_in,max against the gap s (log-log scatter, subsampled) per input rate with
+the s^(-3/2) law and the line gdot_c* = 10 gdot*_in,max, and the PDF of gdot*_loc per rate (one
+row per mode). fig3_top / fig3_bottom / supp / seedbox: eta_r(gdot*_in) with error bars, one
+curve per solvent (seedbox adds the same curves at the smaller box, the finite-size check).
+fig4: the exponent b(phi) of eta_r = K (gdot*_in)^b for the thinning and the Newtonian solvent,
+beside the curves it is fitted to. sph: SPH suspension against lubrication dynamics of the same
+packing and box. sensitivity: eta_r and the gap distribution of each numerical variant.
+Axes use gdot* = 6 pi eta0 a^2 gdot / F0 (the seed's numbers read as they stand, Decision 2).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import analysis  # noqa: E402
+
+GDOT_LABEL = r"$\dot\gamma^*_{\rm in} = 6\pi\eta_0 a^2\dot\gamma_{\rm in}/F_0$"
+COLORS = ["tab:red", "tab:orange", "tab:blue", "tab:green", "tab:purple", "tab:brown",
+          "tab:pink", "tab:gray", "tab:olive", "tab:cyan"]
+
+
+def load(table: Path) -> list[dict]:
+    return json.loads(table.read_text())["points"]
+
+
+def eta_axes(ax, rows, label_fn=analysis.curve_label, styles=None):
+    for k, (key, pts) in enumerate(sorted(analysis.curves(rows).items(),
+                                          key=lambda kv: (kv[0][4] != "newtonian",
+                                                          -(kv[0][5] or 1e9), kv[0][6]))):
+        x = [p["gdot_in_star"] for p in pts]
+        y = [p["eta_r"] for p in pts]
+        e = [p["eta_r_err"] for p in pts]
+        fit = analysis.power_fit(x, y, e)
+        lab = label_fn(key)
+        if math.isfinite(fit["b"]):
+            lab += f"  (b = {fit['b']:+.3f} ± {fit['b_err']:.3f})"
+        st = (styles or {}).get(key, {})
+        ax.errorbar(x, y, yerr=e, marker=st.get("marker", "o"), ms=4, capsize=2,
+                    ls=st.get("ls", "-"), color=st.get("color", COLORS[k % len(COLORS)]),
+                    label=lab)
+    ax.set_xscale("log")
+    ax.set_xlabel(GDOT_LABEL)
+    ax.set_ylabel(r"$\eta_r$")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+
+
+def describe(rows) -> str:
+    if not rows:
+        return "no points"
+    r = rows[0]
+    modes = sorted({x["mode"] for x in rows})
+    boxes = sorted({x["box"] for x in rows})
+    n = sorted({x["n_spheres"] for x in rows if x["n_spheres"] is not None})
+    return (f"{'/'.join(m.upper() for m in modes)}, box {'/'.join(f'{b:g}' for b in boxes)} a "
+            f"(N = {'/'.join(str(v) for v in n)}), $\\tau^{{-1}}$ = {r['tau_inv']:g} a, "
+            f"strain {r['strain']:g} (transient {r['transient_strain']:g})")
+
+
+def fig_curves(rows, png, title):
+    fig, ax = plt.subplots(figsize=(7, 5))
+    eta_axes(ax, rows)
+    ax.set_title(f"{title}\n{describe(rows)}", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+def read_gaps(runs: Path, pid: str):
+    f = runs / pid / "gaps.csv"
+    s, r = [], []
+    if f.exists():
+        for line in f.read_text().splitlines():
+            if line.startswith("#") or line.startswith("s,") or not line:
+                continue
+            a, b = line.split(",")
+            s.append(float(a))
+            r.append(float(b))
+    return s, r
+
+
+def fig2(rows, runs: Path, png):
+    modes = sorted({r["mode"] for r in rows})
+    fig, axes = plt.subplots(len(modes), 2, figsize=(11, 4.2 * len(modes)), squeeze=False)
+    for row_ax, mode in zip(axes, modes):
+        sel = sorted([r for r in rows if r["mode"] == mode], key=lambda r: r["gdot_in_star"])
+        ax, axp = row_ax
+        for k, r in enumerate(sel):
+            s, q = read_gaps(runs, r["id"])
+            c = ["tab:blue", "tab:pink", "tab:green", "tab:orange"][k % 4]
+            frac = r["frac_gdot_loc_above_gdot_c"]
+            ax.scatter(s, q, s=2, alpha=0.35, color=c,
+                       label=(rf"$\dot\gamma^*_{{in}}$ = {r['gdot_in_star']:g}: "
+                              f"{100 * (frac or 0):.2f} % above $\\dot\\gamma_c^*$, "
+                              f"min s = {r['gap_min']:.1e}"))
+            # PDF of log10 gdot_loc from the point's full histogram
+            pt = json.loads((runs / r["id"] / "point.json").read_text())
+            h = pt["gaps"].get("hist_log10_gdot_loc_over_max")
+            if h:
+                e, cnt = h["edges"], h["counts"]
+                tot = sum(cnt) * (e[1] - e[0])
+                mids = [0.5 * (e[i] + e[i + 1]) for i in range(len(cnt))]
+                axp.plot([10 ** m for m in mids], [c_ / tot if tot else 0 for c_ in cnt],
+                         color=c, label=rf"$\dot\gamma^*_{{in}}$ = {r['gdot_in_star']:g}")
+        ss = [10 ** (-5 + 0.05 * i) for i in range(101)]
+        top = max((r["gdot_in_star"] for r in sel), default=113.0)
+        # guide: V = 2 a gdot at the top rate, gdot_loc/gdot = (9/8)(a/s)(3a/s)^(1/2)
+        ax.plot(ss, [(9 / 8) * (1 / x) * math.sqrt(3 / x) * top / top for x in ss], "k--", lw=1,
+                label=r"$\propto s^{-3/2}$: $(9/8)(a/s)(3a/s)^{1/2}$")
+        ax.axhline(10.0, color="k", ls=":", lw=1,
+                   label=r"$\dot\gamma_c^* = 10\,\dot\gamma^*_{in,max}$")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("gap s / a")
+        ax.set_ylabel(r"$\dot\gamma^*_{loc}/\dot\gamma^*_{in,max}$")
+        ax.set_title(f"{mode.upper()}: {describe(sel)}", fontsize=8)
+        ax.legend(fontsize=6, markerscale=4)
+        ax.grid(True, which="both", alpha=0.3)
+        axp.axvline(10.0, color="k", ls="--", lw=1)
+        axp.set_xscale("log")
+        axp.set_yscale("log")
+        axp.set_xlabel(r"$\dot\gamma^*_{loc}/\dot\gamma^*_{in,max}$")
+        axp.set_ylabel(r"PDF of $\log_{10}\dot\gamma^*_{loc}$")
+        axp.legend(fontsize=7)
+        axp.grid(True, which="both", alpha=0.3)
+    fig.suptitle("Fig. 2: local gap shear rates, Newtonian solvent, $\\phi$ = 0.4 "
+                 r"($\dot\gamma_{loc} = (9/16)(|V_n|/s)\sqrt{3a/s}$)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+def fig4(rows, png):
+    fig, (ax, axc) = plt.subplots(1, 2, figsize=(12, 5))
+    for solvent, color, lab in (("power_law_cutoff", "tab:blue",
+                                 r"$\dot\gamma_c^*/\dot\gamma^*_{in,max}$ = 10, m = 0.35"),
+                                ("newtonian", "tab:red", "Newtonian")):
+        sel = [r for r in rows if r["solvent"] == solvent]
+        phis, bs, es = [], [], []
+        for key, pts in sorted(analysis.curves(sel).items(), key=lambda kv: kv[0][2]):
+            f = analysis.fit_curve(pts)
+            if math.isfinite(f["b"]):
+                phis.append(key[2])
+                bs.append(f["b"])
+                es.append(f["b_err"])
+        ax.errorbar(phis, bs, yerr=es, marker="o", capsize=3, color=color, label=lab)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.axhspan(-0.08, 0.08, color="gray", alpha=0.15, label="|b| < 0.08")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"b in $\eta_r = K\,(\dot\gamma^*_{in})^b$")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.set_title(f"Fig. 4: exponent b(phi)\n{describe(rows)}", fontsize=9)
+    eta_axes(axc, [r for r in rows if r["solvent"] != "newtonian"],
+             label_fn=lambda k: f"$\\phi$ = {k[2]:g}")
+    axc.set_yscale("log")
+    axc.set_title("the thinning curves the exponents are fitted to", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+def fig_seedbox(rows, runs: Path, png, table: Path):
+    small = []
+    other = table.parent / "fig3_top.json"
+    if other.exists():
+        small = [r for r in load(other) if r["solvent"] == "newtonian" or
+                 r["gdot_c_over_gdot_in_max"] == 10.0]
+    fig, ax = plt.subplots(figsize=(7, 5))
+    styles = {}
+    for r in small:
+        styles[analysis.curve_key(r)] = {"ls": "--", "marker": "s",
+                                         "color": "tab:gray" if r["solvent"] == "newtonian"
+                                         else "tab:cyan"}
+    eta_axes(ax, rows + small,
+             label_fn=lambda k: f"L = {k[1]:g} a: " + analysis.curve_label(k), styles=styles)
+    ax.set_title(f"The seed's box and the finite-size check\n{describe(rows + small)}",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+def fig_sph(rows, png):
+    fig, (ax, axr) = plt.subplots(1, 2, figsize=(12, 5))
+    eta_axes(ax, rows, label_fn=lambda k: f"{k[0].upper()}: " + analysis.curve_label(k),
+             styles={k: {"ls": "-" if k[0] == "sph" else "--",
+                         "marker": "o" if k[0] == "sph" else "s"}
+                     for k in analysis.curves(rows)})
+    ax.set_title(f"SPH suspension and lubrication dynamics, same packings\n{describe(rows)}",
+                 fontsize=9)
+    by = {(r["solvent"], r["gdot_in_star"], r["mode"]): r for r in rows}
+    for solvent, color in (("newtonian", "tab:red"), ("power_law_cutoff", "tab:blue")):
+        xs, qs, es = [], [], []
+        for (sv, g, mode), r in sorted(by.items()):
+            if sv != solvent or mode != "sph" or (sv, g, "ld") not in by:
+                continue
+            l = by[(sv, g, "ld")]
+            q, e = analysis.ratio_with_error(r["eta_r"], r["eta_r_err"], l["eta_r"],
+                                             l["eta_r_err"])
+            xs.append(g)
+            qs.append(q)
+            es.append(e)
+        axr.errorbar(xs, qs, yerr=es, marker="o", capsize=3, color=color, label=solvent)
+    axr.axhline(1.0, color="k", lw=0.8)
+    axr.set_xscale("log")
+    axr.set_xlabel(GDOT_LABEL)
+    axr.set_ylabel(r"$\eta_r^{SPH}/\eta_r^{LD}$")
+    axr.legend(fontsize=8)
+    axr.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+def fig_sensitivity(rows, runs: Path, png):
+    modes = sorted({r["mode"] for r in rows})
+    fig, axes = plt.subplots(len(modes), 2, figsize=(11, 4 * len(modes)), squeeze=False)
+    for (ax, axh), mode in zip(axes, modes):
+        sel = [r for r in rows if r["mode"] == mode]
+        sel.sort(key=lambda r: r["variant"])
+        names = [r["variant"] or "base" for r in sel]
+        ax.errorbar(range(len(sel)), [r["eta_r"] for r in sel],
+                    yerr=[r["eta_r_err"] for r in sel], fmt="o", capsize=4)
+        ax.set_xticks(range(len(sel)))
+        ax.set_xticklabels(names)
+        ax.set_ylabel(r"$\eta_r$")
+        ax.set_title(f"{mode.upper()} sensitivity at $\\dot\\gamma^*_{{in}}$ = "
+                     f"{sel[0]['gdot_in_star']:g} (Newtonian): {describe(sel)}", fontsize=8)
+        ax.grid(True, alpha=0.3)
+        for r in sel:
+            pt = json.loads((runs / r["id"] / "point.json").read_text())
+            h = pt["gaps"].get("hist_log10_s")
+            if not h:
+                continue
+            e, cnt = h["edges"], h["counts"]
+            tot = sum(cnt) * (e[1] - e[0])
+            mids = [0.5 * (e[i] + e[i + 1]) for i in range(len(cnt))]
+            axh.plot([10 ** m for m in mids], [c / tot if tot else 0 for c in cnt],
+                     label=r["variant"] or "base")
+        axh.set_xscale("log")
+        axh.set_xlabel("gap s / a")
+        axh.set_ylabel(r"PDF of $\log_{10} s$ (lubricated pairs)")
+        axh.legend(fontsize=7)
+        axh.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(png, dpi=130)
+
+
+TITLES = {
+    "fig3_top": "Fig. 3 top: $\\phi$ = 0.4, m = 0.35, by $\\dot\\gamma_c^*/\\dot\\gamma^*_{in,max}$",
+    "fig3_bottom": "Fig. 3 bottom: $\\phi$ = 0.4, $\\dot\\gamma_c^*/\\dot\\gamma^*_{in,max}$ = 10, by m",
+    "supp": "Supplemental: Fig. 3 top curves with $\\tau^{-1}$ = 1e-2 a",
+}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--target", required=True)
+    ap.add_argument("--table", required=True)
+    ap.add_argument("--runs", required=True)
+    ap.add_argument("--png", required=True)
+    a = ap.parse_args()
+    rows = load(Path(a.table))
+    runs = Path(a.runs)
+    if a.target == "fig2":
+        fig2(rows, runs, a.png)
+    elif a.target == "fig4":
+        fig4(rows, a.png)
+    elif a.target == "seedbox":
+        fig_seedbox(rows, runs, a.png, Path(a.table))
+    elif a.target == "sph":
+        fig_sph(rows, a.png)
+    elif a.target == "sensitivity":
+        fig_sensitivity(rows, runs, a.png)
+    else:
+        fig_curves(rows, a.png, TITLES.get(a.target, a.target))
+    print(f"figures: {a.target} -> {a.png}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
