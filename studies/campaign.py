@@ -16,12 +16,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-# sensitivity variants: name -> (scene key, function of the base value -> new value)
+# variants: name -> (scene key, function of the base value -> new value, or the new value);
+# the first four are the numerical sensitivity checks, the last two the lubrication-model check
 VARIANTS = {
     "hmin10": ("effects.0.h_min", lambda base: base / 10.0),      # lubrication floor / 10
     "dt2": ("integrator.strain_per_step", lambda base: base / 2.0),  # time step / 2 (LD)
     "tol10": ("integrator.sweep_tol", lambda base: base / 10.0),  # sweep tolerance / 10
     "mach2": ("fluid.mach", lambda base: base / 2.0),              # Mach number / 2 (SPH)
+    "sqlog": ("effects.0.model", "squeeze+log"),    # normal squeeze + log only (no tangential)
+    "bm": ("effects.0.model", "ball_melrose"),      # with spin coupling and torques (LAMMPS's)
 }
 
 
@@ -93,8 +96,10 @@ class Campaign:
                      f"solvent.m={p.m!r}"]
         if p.variant:
             key, change = VARIANTS[p.variant]
-            base = float(c["variant_base"][key])
-            sets.append(f"{key}={change(base)!r}")
+            if callable(change):
+                sets.append(f"{key}={change(float(c['variant_base'][key]))!r}")
+            else:
+                sets.append(f"{key}={change}")
         return sets
 
     def scene(self, p: Point) -> str:
@@ -168,4 +173,11 @@ def build(cfg: dict) -> Campaign:
         camp.add("sensitivity", pt(mode, box, 0.4, top, None, 0.0))
         for v in f["sensitivity"][mode]:
             camp.add("sensitivity", pt(mode, box, 0.4, top, None, 0.0, variant=v))
+    # The lubrication model (Decision 6): the Newtonian window's ends with the normal terms only
+    # and with Ball-Melrose's spin coupling, against the translational base points
+    for mode, box in (("ld", ld_box), ("sph", sph_box)):
+        for r in f["model"]["rates"]:
+            camp.add("model", pt(mode, box, 0.4, r, None, 0.0))
+            for v in f["model"]["variants"]:
+                camp.add("model", pt(mode, box, 0.4, r, None, 0.0, variant=v))
     return camp

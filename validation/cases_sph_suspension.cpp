@@ -114,17 +114,21 @@ const SphShearResult& run_sph_shear(const std::string& name, const SphShear& spe
 
 // The same packing (box, phi, seed, minimum gap of the sph_suspension scene) in lubrication
 // dynamics (the ld_thinning scene's model: full Ball-Melrose lubrication with walls, repulsion
-// tau^-1 = 1e-3 a) with a Newtonian solvent, at the same gdot* and strain.
-RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std::string& out_dir) {
+// tau^-1 = 1e-3 a, or lub_model and the spec's tau^-1 when given) with a Newtonian solvent, at
+// the same gdot* and strain.
+RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std::string& out_dir,
+                        const std::string& lub_model = "") {
   const Scene sph = load_scene("sph_suspension");
-  const Scene sc = load_scene(
-      "ld_thinning",
-      {fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", spec.lx, spec.ly, spec.lz),
-       fmt::format("spheres.phi={:.17g}", spec.phi), fmt::format("spheres.seed={}", spec.seed),
-       fmt::format("spheres.min_gap={:.17g}", sph.spheres.min_gap),
-       fmt::format("walls.gdot_star={:.17g}", spec.gdot_star), "solvent.rheology=newtonian",
-       fmt::format("run.strain={:.17g}", spec.strain),
-       fmt::format("run.transient_strain={:.17g}", spec.transient), "output.progress=false"});
+  std::vector<std::string> o = {
+      fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", spec.lx, spec.ly, spec.lz),
+      fmt::format("spheres.phi={:.17g}", spec.phi), fmt::format("spheres.seed={}", spec.seed),
+      fmt::format("spheres.min_gap={:.17g}", sph.spheres.min_gap),
+      fmt::format("walls.gdot_star={:.17g}", spec.gdot_star), "solvent.rheology=newtonian",
+      fmt::format("run.strain={:.17g}", spec.strain),
+      fmt::format("run.transient_strain={:.17g}", spec.transient), "output.progress=false"};
+  if (!lub_model.empty()) o.push_back("lubrication.model=" + lub_model);
+  if (spec.tau_inv > 0.0) o.push_back(fmt::format("repulsion.tau_inv={:.17g}", spec.tau_inv));
+  const Scene sc = load_scene("ld_thinning", o);
   Simulation sim(sc);
   RunResult r = sim.run(nullptr);
   if (!out_dir.empty()) write_run_outputs(out_dir + "/" + name + "/ld_" + tag_of(spec), sim, r);
@@ -329,46 +333,83 @@ std::vector<CaseResult> case_concentrated_viscosity(bool quick, const std::strin
   return rows;
 }
 
-// Newtonian "mild shear thickening" (physics.md 4.5): eta_r at phi = 0.4 for gdot* = 1.13,
-// 11.3 and 113 (two decades up to the seed's gdot*_max, Decision 2; the particle Reynolds number
-// held at 0.1), with the repulsion range of the reference, tau^-1 = 1e-3 a (with the scene's
-// 1e-2 a the rate-independent repulsion F0 carries a stress that thins as 1/gdot*):
-// non-decreasing within the error bars (each step may fall by at most the sum of the two
-// standard errors); the slope d eta_r / d log10 gdot* over the mean eta_r reported.
+// Newtonian "mild shear thickening" (physics.md 4.5; the red line of seed Fig. 3): eta_r at
+// phi = 0.4, box 8 a, for gdot* = 1.13, 11.3 and 113 (two decades up to the seed's
+// gdot*_in,max, Decision 2; Re_p held at 0.1) in the studies' model (issue 15: translational
+// lubrication, docs/ARCHITECTURE.md Decision 6; h_min = 1e-4 a; the seed's repulsion range
+// tau^-1 = 1e-3 a; packing seed 1, the studies' SPH packing). The check (issue 15): eta_r at the
+// top of the window exceeds eta_r at its bottom by more than the two runs' combined standard
+// error; each step between neighbouring rates may not fall by more than the sum of the two
+// errors; the slope per decade over the mean eta_r and the lubrication-dynamics result of the
+// same packing and model reported beside.
 std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_dir) {
   const std::string name = "mild_thickening";
   std::vector<CaseResult> rows;
   const std::vector<double> rates =
       quick ? std::vector<double>{1.13, 113.0} : std::vector<double>{1.13, 11.3, 113.0};
-  std::vector<double> lg, eta, err;
+  std::vector<double> lg, eta, err, ld_eta;
   PlotSpec plot;
   plot.title =
       "SPH suspension, Newtonian, phi = 0.4: eta_r(gdot*), box 8 a, a/dx = 4, tau^-1 = 1e-3 a";
   plot.xlabel = "gdot* = 6 pi eta0 a^2 gdot / F0";
   plot.ylabel = "eta_r";
   plot.log_x = true;
-  PlotSeries sim_s;
+  PlotSeries sim_s, ld_s;
   sim_s.label = "sphlub SPH suspension";
   sim_s.markers = true;
+  ld_s.label = "sphlub lubrication dynamics, same packing and lubrication model";
+  ld_s.markers = true;
   for (double g : rates) {
     SphShear s;
     s.phi = 0.4;
+    s.seed = 1;
     s.gdot_star = g;
     s.tau_inv = 1e-3;
-    if (quick) s.strain = 2.0;
+    s.lub_model = "translational";
+    s.h_min = 1e-4;
+    s.strain = quick ? 2.0 : 4.0;
+    s.transient = quick ? 0.5 : 1.0;
     const SphShearResult& x = run_sph_shear(name, s, out_dir);
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunResult ld = run_ld_beside(name, s, out_dir, "translational");
+    const double ld_secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rows.push_back(costed_run(
         report(name, fmt::format("gdot*={:g}: eta_r {:.3f}+-{:.3f}", g, x.r.eta_r, x.r.eta_r_err),
                x.r.eta_r, krieger_dougherty(x.phi),
                fmt::format("reference Krieger-Dougherty; {}", run_detail(s, x))),
         x));
+    rows.push_back(costed(
+        report(name,
+               fmt::format("gdot*={:g}: lubrication dynamics eta_r {:.3f}+-{:.3f}", g, ld.eta_r,
+                           ld.eta_r_err),
+               ld.eta_r, x.r.eta_r,
+               fmt::format("same packing, translational lubrication with walls, h_min 1e-4 a, "
+                           "tau^-1 = 1e-3 a; min gap {:.2e} a; reference: the SPH eta_r",
+                           ld.min_gap)),
+        ld_secs, x.spheres, ld.steps));
     lg.push_back(std::log10(g));
     eta.push_back(x.r.eta_r);
     err.push_back(x.r.eta_r_err);
+    ld_eta.push_back(ld.eta_r);
     sim_s.x.push_back(g);
     sim_s.y.push_back(x.r.eta_r);
     sim_s.yerr.push_back(x.r.eta_r_err);
+    ld_s.x.push_back(g);
+    ld_s.y.push_back(ld.eta_r);
+    ld_s.yerr.push_back(ld.eta_r_err);
   }
+  const double rise = eta.back() - eta.front();
+  const double rise_err = std::hypot(err.back(), err.front());
+  CaseResult r = check_true(
+      name, "eta_r rises over the window by more than its error bars", rise > rise_err,
+      fmt::format("eta_r(gdot* = {:g}) - eta_r(gdot* = {:g}) = {:.3f} +- {:.3f} ({:.1f} sigma, "
+                  "{:+.1f} %)",
+                  rates.back(), rates.front(), rise, rise_err, rise / rise_err,
+                  100.0 * rise / eta.front()));
+  r.value = rise / rise_err;
+  r.reference = 1.0;
+  rows.push_back(r);
   bool mono = true;
   double worst = 0.0;
   for (std::size_t k = 1; k < eta.size(); ++k) {
@@ -381,9 +422,10 @@ std::vector<CaseResult> case_mild_thickening(bool quick, const std::string& out_
       fmt::format("largest fall between neighbours {:.2f} (sum of the two errors)", worst)));
   const double slope = fit_line(lg, eta).slope;
   rows.push_back(report(name, "slope per decade d eta_r / d log10 gdot* over mean eta_r",
-                        slope / mean(eta), 0.2,
+                        slope / mean(eta), fit_line(lg, ld_eta).slope / mean(ld_eta),
+                        "reference: the same slope in lubrication dynamics (same packing); "
                         "physics.md 4.5: of order 10-30 % per decade (order of magnitude only)"));
-  plot.series = {sim_s};
+  plot.series = {sim_s, ld_s};
   write_plot(out_dir, name, "eta_r_vs_gdot.svg", plot);
   return rows;
 }

@@ -90,7 +90,11 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
         res.wall_stress_ratio, res.bulk_shear_rate);
   if (d.flow == FluidFlow::kTaylorGreen)
     std::cout << fmt::format("energy decay rate / 4 nu k^2 = {:.5f}\n", res.decay_rate_ratio);
-  std::cout << fmt::format("max |rho/rho_ref - 1| = {:.3e}\n", res.density_dev_max);
+  std::cout << fmt::format(
+      "max |rho/rho_ref - 1| = {:.3e} (that particle {:.3g} a from a sphere surface, {:.3g} a "
+      "from a wall); 99th percentile {:.3e} (mean over samples)\n",
+      res.density_dev_max, res.density_dev_sphere_dist, res.density_dev_wall_dist,
+      res.density_dev_p99_mean);
   if (d.n_spheres > 0 && sc.walls.enabled)
     std::cout << fmt::format(
         "eta_r = {:.4f} +- {:.4f}  (SPH suspension: {} spheres, a/dx = {:.3g}; gdot_eff = {:.5g}, "

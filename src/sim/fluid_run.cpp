@@ -433,11 +433,33 @@ FluidSample FluidRun::sample() const {
   q.step = step_count_;
   q.time = time_;
   const double m = solver_->visit([](auto& sph) { return sph.params().mass; });
+  std::vector<double> dev;
+  dev.reserve(s_.x.size());
+  std::size_t i_max = 0;
   for (std::size_t i = 0; i < s_.x.size(); ++i) {
     if (s_.is_rigid(i)) continue;
     q.kinetic += 0.5 * m * s_.v[i].squaredNorm();
-    q.density_dev = std::max(q.density_dev, std::abs(m * s_.d[i] / d_.rho_ref - 1.0));
+    const double di = std::abs(m * s_.d[i] / d_.rho_ref - 1.0);
+    dev.push_back(di);
+    if (di > q.density_dev || dev.size() == 1) {
+      q.density_dev = di;
+      i_max = i;
+    }
     q.max_speed = std::max(q.max_speed, s_.v[i].norm());
+  }
+  if (!dev.empty()) {
+    const std::size_t k = static_cast<std::size_t>(0.99 * static_cast<double>(dev.size() - 1));
+    std::nth_element(dev.begin(), dev.begin() + static_cast<std::ptrdiff_t>(k), dev.end());
+    q.density_dev_p99 = dev[k];
+    const Vec3 xm = s_.x[i_max];
+    q.density_dev_sphere_dist = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < sp_.size(); ++b)
+      q.density_dev_sphere_dist =
+          std::min(q.density_dev_sphere_dist,
+                   geo_.box.min_image(xm - sp_.x[b]).norm() - sp_.radius[b]);
+    q.density_dev_wall_dist =
+        scene_.walls.enabled ? std::min(xm.z(), scene_.box.length.z() - xm.z())
+                             : std::numeric_limits<double>::infinity();
   }
   q.kinetic_analytic = kNaN;
   q.sigma_analytic = kNaN;
@@ -572,8 +594,14 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
   // summaries
   const FluidProfile& last = res.profiles.back();
   res.profile_error = last.max_error() / d_.u_ref;
-  for (const FluidSample& q : res.series)
-    res.density_dev_max = std::max(res.density_dev_max, q.density_dev);
+  for (const FluidSample& q : res.series) {
+    if (q.density_dev >= res.density_dev_max) {
+      res.density_dev_max = q.density_dev;
+      res.density_dev_sphere_dist = q.density_dev_sphere_dist;
+      res.density_dev_wall_dist = q.density_dev_wall_dist;
+    }
+    res.density_dev_p99_mean += q.density_dev_p99 / static_cast<double>(res.series.size());
+  }
   const FluidSample& fin = res.series.back();
   res.wall_stress_ratio = 0.5 * (fin.sigma[0] + fin.sigma[1]) / fin.sigma_analytic;
   res.decay_rate_ratio = kNaN;
@@ -770,6 +798,9 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   j += ",\"bulk_shear_rate\":" + json_number(res.bulk_shear_rate);
   j += ",\"decay_rate_over_analytic\":" + json_number(res.decay_rate_ratio);
   j += ",\"density_deviation_max\":" + json_number(res.density_dev_max);
+  j += ",\"density_deviation_p99_mean\":" + json_number(res.density_dev_p99_mean);
+  j += ",\"density_deviation_max_sphere_distance\":" + json_number(res.density_dev_sphere_dist);
+  j += ",\"density_deviation_max_wall_distance\":" + json_number(res.density_dev_wall_dist);
   if (d.n_spheres > 0) {
     j += ",\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err);
     j += ",\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot\":" + json_number(d.gdot);

@@ -64,6 +64,10 @@ struct FluidSample {
   double time = 0.0;
   double kinetic = 0.0, kinetic_analytic = 0.0;  // fluid kinetic energy (analytic: Taylor-Green)
   double density_dev = 0.0;                      // max |rho / rho_ref - 1| over fluid particles
+  // where it is (issue 15): the 99th percentile of |rho / rho_ref - 1| over the fluid particles,
+  // and the particle with the largest deviation's distance to the nearest sphere surface and
+  // to the nearest wall (a; infinity when there are none)
+  double density_dev_p99 = 0.0, density_dev_sphere_dist = 0.0, density_dev_wall_dist = 0.0;
   double sigma[2] = {0.0, 0.0};  // wall shear stress from the fluid's pair forces, each wall
   double sigma_analytic = 0.0;   // eta du/dz at the wall (mean of the two walls)
   double max_speed = 0.0;
@@ -93,6 +97,9 @@ struct FluidRunResult {
   double wall_stress_ratio = 0.0;  // last sample: mean wall stress over the analytic one
   double bulk_shear_rate = 0.0;    // channel: slope of a line fit of the middle 60 % of the profile
   double density_dev_max = 0.0;
+  // at the sample of the largest deviation: its distances (FluidSample); the mean of the
+  // samples' 99th percentiles
+  double density_dev_sphere_dist = 0.0, density_dev_wall_dist = 0.0, density_dev_p99_mean = 0.0;
   // suspensions: eta_r over the samples after run.transient_strain, with its block error
   double eta_r = 0.0, eta_r_err = 0.0, gdot_eff = 0.0, min_gap = 0.0;
   double phi_bulk = 0.0;  // mean over the same samples as eta_r

@@ -14,3 +14,4 @@ figures:
   supp: {tau_inv: 0.01}
   sph: {rates: [113.0]}
   sensitivity: {ld: [hmin10], sph: []}
+  model: {rates: [113.0], variants: [bm]}

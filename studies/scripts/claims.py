@@ -170,10 +170,26 @@ def main() -> int:
                          "gap_q01": r["gap_q01"], "base_gap_q01": base["gap_q01"],
                          "gap_min": r["gap_min"], "base_gap_min": base["gap_min"]})
 
+    # the lubrication model (Decision 6): eta_r at the window's ends and the rise, per model
+    model = []
+    tmod = load(res, "model")
+    for mode in ("ld", "sph"):
+        for v in ("", "sqlog", "bm"):
+            sel = sorted([r for r in (tmod or []) if r["mode"] == mode and r["variant"] == v],
+                         key=lambda r: r["gdot_in_star"])
+            if len(sel) >= 2:
+                lo, hi = sel[0], sel[-1]
+                model.append({"mode": mode, "model": v or "translational",
+                              "rates": [lo["gdot_in_star"], hi["gdot_in_star"]],
+                              "eta_r": [lo["eta_r"], hi["eta_r"]],
+                              "eta_r_err": [lo["eta_r_err"], hi["eta_r_err"]],
+                              "rise_sigma": (hi["eta_r"] - lo["eta_r"]) /
+                              math.hypot(lo["eta_r_err"], hi["eta_r_err"])})
+
     # cost per target and mode, and the SPH-vs-LD difference on the same packings
     cost = []
     for t in ("fig2", "fig3_top", "fig3_bottom", "fig4", "supp", "seedbox", "sph",
-              "sensitivity"):
+              "sensitivity", "model"):
         rows = load(res, t)
         for mode in ("ld", "sph"):
             sel = [r for r in (rows or []) if r["mode"] == mode]
@@ -196,7 +212,7 @@ def main() -> int:
                                   "eta_r_sph_err": r["eta_r_err"], "eta_r_ld": l["eta_r"],
                                   "eta_r_ld_err": l["eta_r_err"], "ratio": q, "ratio_err": e})
 
-    doc = {"claims": out, "sensitivity": sens, "cost": cost, "sph_vs_ld": sph_vs_ld,
+    doc = {"claims": out, "sensitivity": sens, "model": model, "cost": cost, "sph_vs_ld": sph_vs_ld,
            "criteria": __doc__}
     Path(a.json).write_text(json.dumps(doc, indent=1) + "\n")
     md = ["| claim | status | measured |", "|---|---|---|"]
@@ -208,6 +224,12 @@ def main() -> int:
                f"{s['base_eta_r']:.4f} ± {s['base_eta_r_err']:.4f} | "
                f"{s['difference_sigma']:+.2f} | {s['gap_q01']:.2e} ({s['base_gap_q01']:.2e}) | "
                f"{s['gap_min']:.2e} ({s['base_gap_min']:.2e}) |" for s in sens]
+    if model:
+        md += ["", "| mode | lubrication model | eta_r at the lowest rate | at the highest | "
+               "rise / sigma |", "|---|---|---|---|---|"]
+        md += [f"| {m['mode']} | {m['model']} | {m['eta_r'][0]:.4f} ± {m['eta_r_err'][0]:.4f} "
+               f"(gdot* {m['rates'][0]:g}) | {m['eta_r'][1]:.4f} ± {m['eta_r_err'][1]:.4f} "
+               f"(gdot* {m['rates'][1]:g}) | {m['rise_sigma']:+.1f} |" for m in model]
     if cost:
         md += ["", "| target | mode | points | core-s per point (mean / max) | total core-s | "
                "mean relative error of eta_r |", "|---|---|---|---|---|---|"]

@@ -99,7 +99,8 @@ def fig2(rows, runs: Path, png):
     for row_ax, mode in zip(axes, modes):
         sel = sorted([r for r in rows if r["mode"] == mode], key=lambda r: r["gdot_in_star"])
         ax, axp = row_ax
-        for k, r in enumerate(sel):
+        # highest rate first, so that the lower rates' points stay visible on top
+        for k, r in reversed(list(enumerate(sel))):
             s, q = read_gaps(runs, r["id"])
             c = ["tab:blue", "tab:pink", "tab:green", "tab:orange"][k % 4]
             frac = r["frac_gdot_loc_above_gdot_c"]
@@ -283,6 +284,17 @@ def main() -> int:
         fig_sph(rows, a.png)
     elif a.target == "sensitivity":
         fig_sensitivity(rows, runs, a.png)
+    elif a.target == "model":
+        fig, ax = plt.subplots(figsize=(7, 5))
+        names = {"": "translational (Decision 6)", "sqlog": "squeeze+log (normal only)",
+                 "bm": "ball_melrose (with spins)"}
+        eta_axes(ax, rows, label_fn=lambda k: f"{k[0].upper()}: {names.get(k[7], k[7])}",
+                 styles={k: {"ls": "-" if k[0] == "sph" else "--"}
+                         for k in analysis.curves(rows)})
+        ax.set_title(f"The lubrication model, Newtonian, $\\phi$ = 0.4\n{describe(rows)}",
+                     fontsize=9)
+        fig.tight_layout()
+        fig.savefig(a.png, dpi=130)
     else:
         fig_curves(rows, a.png, TITLES.get(a.target, a.target))
     print(f"figures: {a.target} -> {a.png}")

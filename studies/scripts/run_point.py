@@ -84,6 +84,10 @@ def results_of(summary: dict, mode: str) -> dict:
             "eta_r_by_component": r.get("eta_r_by_component"),
             "virial_eta_r_by_effect": r.get("virial_eta_r_by_effect"),
             "density_deviation_max": r.get("density_deviation_max"),
+            "density_deviation_p99_mean": r.get("density_deviation_p99_mean"),
+            "density_deviation_max_sphere_distance": r.get(
+                "density_deviation_max_sphere_distance"),
+            "density_deviation_max_wall_distance": r.get("density_deviation_max_wall_distance"),
             "n_spheres": int(str(derived.get("spheres (boundary particles)", "0")).split()[0]),
             "n_boundary_particles": derived.get("spheres (boundary particles)"),
         }
