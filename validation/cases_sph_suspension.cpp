@@ -70,8 +70,12 @@ std::vector<std::string> sph_overrides(const SphShear& s) {
 }
 
 std::string tag_of(const SphShear& s) {
-  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}{}{}{}{}",
+  // the transient is named only where it differs from the default 1 (so the folder names of
+  // the committed concentrated and mild-thickening results stay as they were; dilute runs,
+  // transient 0.5, gain "_tr0.5")
+  return fmt::format("phi{:g}_seed{}_gdot{:g}_L{:g}x{:g}x{:g}_adx{}_re{:g}_strain{:g}{}{}{}{}{}",
                      s.phi, s.seed, s.gdot_star, s.lx, s.ly, s.lz, s.a_over_dx, s.re_p, s.strain,
+                     s.transient != 1.0 ? fmt::format("_tr{:g}", s.transient) : "",
                      s.tau_inv > 0.0 ? fmt::format("_tau{:g}", s.tau_inv) : "",
                      s.lub_model.empty() ? "" : "_" + s.lub_model,
                      s.h_min > 0.0 ? fmt::format("_hmin{:g}", s.h_min) : "",

@@ -42,8 +42,14 @@ def fit_of(rows, lo=0.0, hi=math.inf, **match):
     return analysis.fit_curve(sel, lo, hi)
 
 
+def valid(f):
+    return f is not None and math.isfinite(f["b"]) and math.isfinite(f["b_err"])
+
+
 def sep(a, b):
-    """(a - b) in combined standard errors."""
+    """(a - b) in combined standard errors (NaN when either fit is missing)."""
+    if not (valid(a) and valid(b)):
+        return float("nan")
     return (a["b"] - b["b"]) / math.hypot(a["b_err"], b["b_err"])
 
 
@@ -61,7 +67,10 @@ def main() -> int:
     ap.add_argument("--results", required=True)
     ap.add_argument("--json", required=True)
     ap.add_argument("--md", required=True)
+    ap.add_argument("--progress", help="progress.json of partial_report.py: claims on targets "
+                    "with points missing are marked incomplete")
     a = ap.parse_args()
+    progress = json.loads(Path(a.progress).read_text()) if a.progress else {}
     res = Path(a.results)
     out = []
     newt = {"solvent": "newtonian"}
@@ -75,7 +84,7 @@ def main() -> int:
         if len(nrows) >= 2:
             rise = analysis.ratio_with_error(nrows[-1]["eta_r"], nrows[-1]["eta_r_err"],
                                              nrows[0]["eta_r"], nrows[0]["eta_r_err"])
-        ok = bN is not None and bN["b"] > 2 * bN["b_err"]
+        ok = valid(bN) and bN["b"] > 2 * bN["b_err"]
         out.append(claim("i", "the Newtonian curve thickens mildly",
                          "reproduced" if ok else "not reproduced",
                          f"b_N = {fb(bN)}" + (f"; eta_r(top)/eta_r(bottom) = {rise[0]:.4f} ± "
@@ -83,19 +92,21 @@ def main() -> int:
                          {"fit": bN}))
         b100 = fit_of(t3, 11.3 * 0.999, math.inf, gdot_c_over_gdot_in_max=100.0)
         bN_top = fit_of(t3, 11.3 * 0.999, math.inf, **newt)
-        ok = b100 is not None and b100["b"] < -2 * b100["b_err"]
+        ok = valid(b100) and b100["b"] < -2 * b100["b_err"]
         out.append(claim("ii", "ratio 100 turns the thickening into slight thinning over about "
                          "one decade", "reproduced" if ok else "not reproduced",
                          f"top-decade slope: ratio 100 {fb(b100)}, Newtonian {fb(bN_top)}",
                          {"ratio100_top_decade": b100, "newtonian_top_decade": bN_top}))
         fits = {r: fit_of(t3, gdot_c_over_gdot_in_max=r) for r in (100.0, 10.0, 1.0)}
         chain = [fits[1.0], fits[10.0], fits[100.0], bN]
-        ok = all(f is not None for f in chain) and all(
+        ok = all(valid(f) for f in chain) and all(
             sep(chain[k + 1], chain[k]) > 2 for k in range(3))
         out.append(claim("iii", "lowering gdot_c*/gdot*_in,max strengthens the thinning",
                          "reproduced" if ok else "not reproduced",
                          f"b(1) = {fb(fits[1.0])}, b(10) = {fb(fits[10.0])}, "
-                         f"b(100) = {fb(fits[100.0])}, b_N = {fb(bN)}",
+                         f"b(100) = {fb(fits[100.0])}, b_N = {fb(bN)}; steps in combined "
+                         f"sigma: 10-1 {sep(fits[10.0], fits[1.0]):.1f}, 100-10 "
+                         f"{sep(fits[100.0], fits[10.0]):.1f}, N-100 {sep(bN, fits[100.0]):.1f}",
                          {"fits": {str(k): v for k, v in fits.items()}}))
     else:
         for cid, text in (("i", "the Newtonian curve thickens mildly"),
@@ -109,13 +120,16 @@ def main() -> int:
         for m in sorted({r["m"] for r in t3b if r["solvent"] != "newtonian"}):
             fm[m] = fit_of(t3b, m=m, solvent="power_law_cutoff")
         f0 = fit_of(t3b, **newt)
-        ok = f0 is not None and f0["b"] > 0 and all(
-            f["b"] < -2 * f["b_err"] for m, f in fm.items() if m >= 0.1) and any(
+        ok = valid(f0) and f0["b"] > 0 and all(
+            valid(f) and f["b"] < -2 * f["b_err"] for m, f in fm.items() if m >= 0.1) and any(
             m >= 0.1 for m in fm)
         out.append(claim("iv", "at ratio 10, m >= 0.1 changes thickening into thinning",
                          "reproduced" if ok else "not reproduced",
                          "; ".join([f"m = 0: {fb(f0)}"] + [f"m = {m:g}: {fb(f)}"
-                                                          for m, f in fm.items()]),
+                                                          for m, f in fm.items()]) +
+                         " (top decade, gdot*_in >= 11.3: " + "; ".join(
+                             f"m = {m:g}: {fb(fit_of(t3b, 11.3 * 0.999, math.inf, m=m, solvent='power_law_cutoff'))}"
+                             for m in fm) + ")",
                          {"fits": {str(k): v for k, v in fm.items()}, "m0": f0}))
     else:
         out.append(claim("iv", "at ratio 10, m >= 0.1 changes thickening into thinning",
@@ -126,7 +140,7 @@ def main() -> int:
         th = {phi: fit_of(t4, phi=phi, solvent="power_law_cutoff")
               for phi in sorted({r["phi"] for r in t4})}
         nw = {phi: fit_of(t4, phi=phi, **newt) for phi in sorted({r["phi"] for r in t4})}
-        phis = sorted(th)
+        phis = sorted(p for p in th if valid(th[p]))
         low_ok = all(abs(th[p]["b"]) < 0.08 for p in phis if p < 0.35)
         grow = len(phis) >= 2 and sep(th[phis[0]], th[phis[-1]]) > 2 and all(
             sep(th[phis[k + 1]], th[phis[k]]) < 2 for k in range(len(phis) - 1))
@@ -144,11 +158,14 @@ def main() -> int:
     ts = load(res, "supp")
     if ts:
         fN, f10 = fit_of(ts, **newt), fit_of(ts, gdot_c_over_gdot_in_max=10.0)
-        ok = fN is not None and f10 is not None and sep(fN, f10) > 2 and f10["b"] < -2 * f10[
-            "b_err"]
+        ok = valid(fN) and valid(f10) and sep(fN, f10) > 2 and f10["b"] < -2 * f10["b_err"]
         out.append(claim("vi", "tau^-1 = 1e-2 a shows the same trend",
                          "reproduced" if ok else "not reproduced",
-                         f"b_N = {fb(fN)}, b(10) = {fb(f10)}", {"newtonian": fN, "ratio10": f10}))
+                         f"b_N = {fb(fN)}, b(10) = {fb(f10)} ({sep(fN, f10):.1f} combined "
+                         f"sigma apart); top decade: b_N = "
+                         f"{fb(fit_of(ts, 11.3 * 0.999, math.inf, **newt))}, b(10) = "
+                         f"{fb(fit_of(ts, 11.3 * 0.999, math.inf, gdot_c_over_gdot_in_max=10.0))}",
+                         {"newtonian": fN, "ratio10": f10}))
     else:
         out.append(claim("vi", "tau^-1 = 1e-2 a shows the same trend", "not run",
                          "supp not aggregated yet"))
@@ -212,6 +229,14 @@ def main() -> int:
                                   "eta_r_sph_err": r["eta_r_err"], "eta_r_ld": l["eta_r"],
                                   "eta_r_ld_err": l["eta_r_err"], "ratio": q, "ratio_err": e})
 
+    needs = {"i": ["fig3_top"], "ii": ["fig3_top"], "iii": ["fig3_top"], "iv": ["fig3_bottom"],
+             "v": ["fig4"], "vi": ["supp"]}
+    for c in out:
+        missing = [(t, progress[t]) for t in needs[c["id"]] if t in progress and
+                   progress[t]["done"] < progress[t]["needed"]]
+        if missing and c["status"] != "not run":
+            c["status"] = "incomplete (" + ", ".join(f"{t}: {p['done']} of {p['needed']} points"
+                                                     for t, p in missing) + f"; so far {c['status']})"
     doc = {"claims": out, "sensitivity": sens, "model": model, "cost": cost, "sph_vs_ld": sph_vs_ld,
            "criteria": __doc__}
     Path(a.json).write_text(json.dumps(doc, indent=1) + "\n")

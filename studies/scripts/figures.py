@@ -215,7 +215,10 @@ def fig_sph(rows, png):
             es.append(e)
         axr.errorbar(xs, qs, yerr=es, marker="o", capsize=3, color=color, label=solvent)
     axr.axhline(1.0, color="k", lw=0.8)
-    axr.set_xscale("log")
+    if not any(r["mode"] == "sph" for r in rows):
+        axr.text(0.5, 0.5, "no SPH points yet", ha="center", transform=axr.transAxes)
+    else:
+        axr.set_xscale("log")
     axr.set_xlabel(GDOT_LABEL)
     axr.set_ylabel(r"$\eta_r^{SPH}/\eta_r^{LD}$")
     axr.legend(fontsize=8)
