@@ -57,6 +57,12 @@ def fb(f):
     return "n/a" if f is None or not math.isfinite(f["b"]) else f"{f['b']:+.4f} ± {f['b_err']:.4f}"
 
 
+def md_table(header: list[str], rows: list[list[str]]) -> list[str]:
+    """A Markdown table (a blank line, the header, the rows)."""
+    return (["", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)] +
+            ["| " + " | ".join(r) + " |" for r in rows])
+
+
 def claim(cid, text, status, measured, evidence=None):
     return {"id": cid, "claim": text, "status": status, "measured": measured,
             "evidence": evidence or {}}
@@ -240,32 +246,35 @@ def main() -> int:
     doc = {"claims": out, "sensitivity": sens, "model": model, "cost": cost, "sph_vs_ld": sph_vs_ld,
            "criteria": __doc__}
     Path(a.json).write_text(json.dumps(doc, indent=1) + "\n")
-    md = ["| claim | status | measured |", "|---|---|---|"]
-    md += [f"| ({c['id']}) {c['claim']} | {c['status']} | {c['measured']} |" for c in out]
+    md = md_table(["claim", "status", "measured"],
+                  [[f"({c['id']}) {c['claim']}", c["status"], c["measured"]] for c in out])
+    pm = lambda v, e: f"{v:.4f} ± {e:.4f}"  # noqa: E731
     if sens:
-        md += ["", "| mode | variant | eta_r | base | difference / sigma | 1 % gap quantile "
-               "(base) | smallest gap (base) |", "|---|---|---|---|---|---|---|"]
-        md += [f"| {s['mode']} | {s['variant']} | {s['eta_r']:.4f} ± {s['eta_r_err']:.4f} | "
-               f"{s['base_eta_r']:.4f} ± {s['base_eta_r_err']:.4f} | "
-               f"{s['difference_sigma']:+.2f} | {s['gap_q01']:.2e} ({s['base_gap_q01']:.2e}) | "
-               f"{s['gap_min']:.2e} ({s['base_gap_min']:.2e}) |" for s in sens]
+        md += md_table(["mode", "variant", "eta_r", "base", "difference / sigma",
+                        "1 % gap quantile (base)", "smallest gap (base)"],
+                       [[x["mode"], x["variant"], pm(x["eta_r"], x["eta_r_err"]),
+                         pm(x["base_eta_r"], x["base_eta_r_err"]), f"{x['difference_sigma']:+.2f}",
+                         f"{x['gap_q01']:.2e} ({x['base_gap_q01']:.2e})",
+                         f"{x['gap_min']:.2e} ({x['base_gap_min']:.2e})"] for x in sens])
     if model:
-        md += ["", "| mode | lubrication model | eta_r at the lowest rate | at the highest | "
-               "rise / sigma |", "|---|---|---|---|---|"]
-        md += [f"| {m['mode']} | {m['model']} | {m['eta_r'][0]:.4f} ± {m['eta_r_err'][0]:.4f} "
-               f"(gdot* {m['rates'][0]:g}) | {m['eta_r'][1]:.4f} ± {m['eta_r_err'][1]:.4f} "
-               f"(gdot* {m['rates'][1]:g}) | {m['rise_sigma']:+.1f} |" for m in model]
+        md += md_table(["mode", "lubrication model", "eta_r at the lowest rate", "at the highest",
+                        "rise / sigma"],
+                       [[x["mode"], x["model"],
+                         f"{pm(x['eta_r'][0], x['eta_r_err'][0])} (gdot* {x['rates'][0]:g})",
+                         f"{pm(x['eta_r'][1], x['eta_r_err'][1])} (gdot* {x['rates'][1]:g})",
+                         f"{x['rise_sigma']:+.1f}"] for x in model])
     if cost:
-        md += ["", "| target | mode | points | core-s per point (mean / max) | total core-s | "
-               "mean relative error of eta_r |", "|---|---|---|---|---|---|"]
-        md += [f"| {c['target']} | {c['mode']} | {c['points']} | {c['core_seconds_mean']:.0f} / "
-               f"{c['core_seconds_max']:.0f} | {c['core_seconds_total']:.0f} | "
-               f"{100 * c['rel_err_mean']:.2f} % |" for c in cost]
+        md += md_table(["target", "mode", "points", "core-s per point (mean / max)",
+                        "total core-s", "mean relative error of eta_r"],
+                       [[x["target"], x["mode"], str(x["points"]),
+                         f"{x['core_seconds_mean']:.0f} / {x['core_seconds_max']:.0f}",
+                         f"{x['core_seconds_total']:.0f}", f"{100 * x['rel_err_mean']:.2f} %"]
+                        for x in cost])
     if sph_vs_ld:
-        md += ["", "| solvent | gdot*_in | eta_r SPH | eta_r LD | SPH / LD |", "|---|---|---|---|---|"]
-        md += [f"| {s['solvent']} | {s['gdot_in_star']:g} | {s['eta_r_sph']:.4f} ± "
-               f"{s['eta_r_sph_err']:.4f} | {s['eta_r_ld']:.4f} ± {s['eta_r_ld_err']:.4f} | "
-               f"{s['ratio']:.4f} ± {s['ratio_err']:.4f} |" for s in sph_vs_ld]
+        md += md_table(["solvent", "gdot*_in", "eta_r SPH", "eta_r LD", "SPH / LD"],
+                       [[x["solvent"], f"{x['gdot_in_star']:g}",
+                         pm(x["eta_r_sph"], x["eta_r_sph_err"]), pm(x["eta_r_ld"], x["eta_r_ld_err"]),
+                         pm(x["ratio"], x["ratio_err"])] for x in sph_vs_ld])
     Path(a.md).write_text("\n".join(md) + "\n")
     print(f"claims: {sum(c['status'] == 'reproduced' for c in out)} of {len(out)} reproduced, "
           f"{sum(c['status'] == 'not run' for c in out)} not run -> {a.md}")
