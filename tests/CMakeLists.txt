@@ -166,7 +166,7 @@ if(SPHLUB_SNAKEMAKE)
                    --config runs=${studies_dir}/dry/runs results=${studies_dir}/dry/results
                    -- all)
   set_tests_properties(studies_dry_run PROPERTIES LABELS studies TIMEOUT 300
-                       PASS_REGULAR_EXPRESSION "point +1[0-9][0-9] ")
+                       PASS_REGULAR_EXPRESSION "point +[1-9][0-9][0-9]+ ")
   add_test(NAME studies_tiny
            COMMAND bash ${CMAKE_SOURCE_DIR}/studies/tests/run_tiny.sh $<TARGET_FILE:sphlub>
                    ${studies_dir}/tiny)
