@@ -35,5 +35,5 @@ figures:
 # cluster wall-time estimate (seconds per sphere [ld] or fluid particle [sph] per unit strain;
 # measured on main, 2026-12); the Slurm runtime is 3x the estimate, at least 10 min
 cost_model:
-  ld: {seconds_per_unit_per_strain: 0.05}
+  ld: {seconds_per_unit_per_strain: 0.1}     # L = 16 a: mean 0.034, worst 0.2 (issue 15)
   sph: {seconds_per_unit_per_strain: 0.004}
