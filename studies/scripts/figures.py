@@ -95,13 +95,15 @@ def read_gaps(runs: Path, pid: str):
 
 def fig2(rows, runs: Path, png):
     modes = sorted({r["mode"] for r in rows})
+    all_rates = sorted({r["gdot_in_star"] for r in rows})  # one colour per rate in both rows
     fig, axes = plt.subplots(len(modes), 2, figsize=(11, 4.2 * len(modes)), squeeze=False)
     for row_ax, mode in zip(axes, modes):
         sel = sorted([r for r in rows if r["mode"] == mode], key=lambda r: r["gdot_in_star"])
         ax, axp = row_ax
         # highest rate first, so that the lower rates' points stay visible on top
-        for k, r in reversed(list(enumerate(sel))):
+        for r in reversed(sel):
             s, q = read_gaps(runs, r["id"])
+            k = all_rates.index(r["gdot_in_star"])
             c = ["tab:blue", "tab:pink", "tab:green", "tab:orange"][k % 4]
             frac = r["frac_gdot_loc_above_gdot_c"]
             ax.scatter(s, q, s=2, alpha=0.35, color=c,
