@@ -172,8 +172,8 @@ TEST(FluidScene, TimeStepCriteria) {
 // Re_p without a hand-computed density per rate
 TEST(FluidScene, ReynoldsSetsTheDensity) {
   for (double gs : {1.13, 113.0}) {
-    FluidRun run(load_scene("sph_couette", {"fluid.reynolds=0.1",
-                                            "walls.gdot_star=" + std::to_string(gs)}));
+    FluidRun run(
+        load_scene("sph_couette", {"fluid.reynolds=0.1", "walls.gdot_star=" + std::to_string(gs)}));
     const FluidDerived& d = run.derived();
     EXPECT_NEAR(d.rho * d.gdot / d.eta, 0.1, 1e-14);
     EXPECT_NEAR(d.gdot, gs / (6.0 * kPi), 1e-12 * gs);

@@ -40,10 +40,10 @@ struct SphShear {
   double strain = 3.0, transient = 1.0;
   double tau_inv = 0.0;  // repulsion range [a] (0: the scene's, 1e-2 a)
   // the studies' model (issue 15) when set: lubrication model and floor, thinning solvent
-  std::string lub_model;        // "" = the scene's (squeeze+log)
-  double h_min = 0.0;           // a (0: the scene's, 1e-3 a)
-  double gdot_c_star = 0.0;     // > 0: power_law_cutoff solvent with this gdot_c*
-  double m = 0.0;               // its slope
+  std::string lub_model;     // "" = the scene's (squeeze+log)
+  double h_min = 0.0;        // a (0: the scene's, 1e-3 a)
+  double gdot_c_star = 0.0;  // > 0: power_law_cutoff solvent with this gdot_c*
+  double m = 0.0;            // its slope
 };
 
 std::vector<std::string> sph_overrides(const SphShear& s) {
@@ -125,11 +125,14 @@ RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std
   const Scene sph = load_scene("sph_suspension");
   std::vector<std::string> o = {
       fmt::format("box.length=[{:.17g}, {:.17g}, {:.17g}]", spec.lx, spec.ly, spec.lz),
-      fmt::format("spheres.phi={:.17g}", spec.phi), fmt::format("spheres.seed={}", spec.seed),
+      fmt::format("spheres.phi={:.17g}", spec.phi),
+      fmt::format("spheres.seed={}", spec.seed),
       fmt::format("spheres.min_gap={:.17g}", sph.spheres.min_gap),
-      fmt::format("walls.gdot_star={:.17g}", spec.gdot_star), "solvent.rheology=newtonian",
+      fmt::format("walls.gdot_star={:.17g}", spec.gdot_star),
+      "solvent.rheology=newtonian",
       fmt::format("run.strain={:.17g}", spec.strain),
-      fmt::format("run.transient_strain={:.17g}", spec.transient), "output.progress=false"};
+      fmt::format("run.transient_strain={:.17g}", spec.transient),
+      "output.progress=false"};
   if (!lub_model.empty()) o.push_back("lubrication.model=" + lub_model);
   if (spec.tau_inv > 0.0) o.push_back(fmt::format("repulsion.tau_inv={:.17g}", spec.tau_inv));
   const Scene sc = load_scene("ld_thinning", o);

@@ -53,7 +53,8 @@ const std::vector<ValidationCase>& validation_cases() {
        "SPH suspension, phi = 0.4, gdot* over two decades: eta_r rises beyond its error bars",
        &case_mild_thickening},
       {"sph_thinning",
-       "SPH suspension, phi = 0.4: a thinning solvent (gdot_c* = gdot*_in) lowers eta_r by > 3 sigma",
+       "SPH suspension, phi = 0.4: a thinning solvent (gdot_c* = gdot*_in) lowers eta_r by > 3 "
+       "sigma",
        &case_sph_thinning},
   };
   return cases;

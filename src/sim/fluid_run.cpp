@@ -454,12 +454,11 @@ FluidSample FluidRun::sample() const {
     const Vec3 xm = s_.x[i_max];
     q.density_dev_sphere_dist = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < sp_.size(); ++b)
-      q.density_dev_sphere_dist =
-          std::min(q.density_dev_sphere_dist,
-                   geo_.box.min_image(xm - sp_.x[b]).norm() - sp_.radius[b]);
-    q.density_dev_wall_dist =
-        scene_.walls.enabled ? std::min(xm.z(), scene_.box.length.z() - xm.z())
-                             : std::numeric_limits<double>::infinity();
+      q.density_dev_sphere_dist = std::min(
+          q.density_dev_sphere_dist, geo_.box.min_image(xm - sp_.x[b]).norm() - sp_.radius[b]);
+    q.density_dev_wall_dist = scene_.walls.enabled
+                                  ? std::min(xm.z(), scene_.box.length.z() - xm.z())
+                                  : std::numeric_limits<double>::infinity();
   }
   q.kinetic_analytic = kNaN;
   q.sigma_analytic = kNaN;
@@ -686,8 +685,8 @@ std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const 
     r.push_back({"gdot* convention", kShearRateConvention});
     r.push_back({"Re_p = rho gdot a^2 / eta0", g(d.rho * d.gdot / d.eta)});
     if (scene_.solvent.rheology != "newtonian" && d.gdot > 0.0)
-      r.push_back({"gdot_c*/gdot*",
-                   g(scene_.solvent.gdot_c_star / shear_rate_to_star(d.gdot, d.eta))});
+      r.push_back(
+          {"gdot_c*/gdot*", g(scene_.solvent.gdot_c_star / shear_rate_to_star(d.gdot, d.eta))});
   }
   r.push_back({"kernel h, support r_c [a]", fmt::format("{:.6g}, {:.6g}", d.h, d.support)});
   r.push_back({"rho_ref = m d_lattice [eta0^2/(F0 a^2)]", g(d.rho_ref)});
