@@ -206,8 +206,10 @@ def main() -> int:
                               "rates": [lo["gdot_in_star"], hi["gdot_in_star"]],
                               "eta_r": [lo["eta_r"], hi["eta_r"]],
                               "eta_r_err": [lo["eta_r_err"], hi["eta_r_err"]],
-                              "rise_sigma": (hi["eta_r"] - lo["eta_r"]) /
-                              math.hypot(lo["eta_r_err"], hi["eta_r_err"])})
+                              # None where both errors are 0 (e.g. a run that carried no
+                              # particle stress: eta_r = 1 exactly)
+                              "rise_sigma": (hi["eta_r"] - lo["eta_r"]) / e if (e := math.hypot(
+                                  lo["eta_r_err"], hi["eta_r_err"])) > 0 else None})
 
     # cost per target and mode, and the SPH-vs-LD difference on the same packings
     cost = []
@@ -262,7 +264,8 @@ def main() -> int:
                        [[x["mode"], x["model"],
                          f"{pm(x['eta_r'][0], x['eta_r_err'][0])} (gdot* {x['rates'][0]:g})",
                          f"{pm(x['eta_r'][1], x['eta_r_err'][1])} (gdot* {x['rates'][1]:g})",
-                         f"{x['rise_sigma']:+.1f}"] for x in model])
+                         "n/a" if x["rise_sigma"] is None else f"{x['rise_sigma']:+.1f}"]
+                        for x in model])
     if cost:
         md += md_table(["target", "mode", "points", "core-s per point (mean / max)",
                         "total core-s", "mean relative error of eta_r"],
