@@ -74,7 +74,7 @@ sphlub_python_has(h5py SPHLUB_HAVE_H5PY)
 sphlub_python_has(MDAnalysis SPHLUB_HAVE_MDA)
 sphlub_python_has(matplotlib SPHLUB_HAVE_MPL)
 find_program(SPHLUB_PVPYTHON pvpython)
-find_program(SPHLUB_XVFB xvfb-run)
+find_program(SPHLUB_XVFB Xvfb)
 message(STATUS "sphlub: clients h5py ${SPHLUB_HAVE_H5PY}, MDAnalysis ${SPHLUB_HAVE_MDA}, "
                "matplotlib ${SPHLUB_HAVE_MPL}, pvpython ${SPHLUB_PVPYTHON}")
 set(clients_src ${CMAKE_CURRENT_SOURCE_DIR}/clients)
@@ -88,12 +88,13 @@ if(SPHLUB_HAVE_H5PY AND SPHLUB_HAVE_MDA)
   set_tests_properties(clients_mdanalysis PROPERTIES LABELS clients FIXTURES_REQUIRED clients_run)
 endif()
 if(SPHLUB_PVPYTHON AND SPHLUB_XVFB AND SPHLUB_HAVE_H5PY)
-  # pvpython needs an X server to render: Xvfb with a 24-bit screen (GLX)
+  # pvpython needs an X server to render: its own Xvfb with a 24-bit screen (GLX), started and
+  # awaited by with_xvfb.sh (issue 18: xvfb-run -a raced on a loaded machine)
   add_test(NAME clients_paraview
-    COMMAND ${SPHLUB_XVFB} -a -s "-screen 0 1280x1024x24" ${SPHLUB_PVPYTHON}
+    COMMAND bash ${clients_src}/with_xvfb.sh ${SPHLUB_PVPYTHON}
             ${clients_src}/check_paraview.py ${clients_dir})
   set_tests_properties(clients_paraview PROPERTIES LABELS clients TIMEOUT 300
-    FIXTURES_REQUIRED clients_run RESOURCE_LOCK xvfb)
+    FIXTURES_REQUIRED clients_run)
 endif()
 # The same clients on a short run of the SPH fluid alone (sph_couette: /particles/fluid with the
 # wall particles; frames at steps 0, 20, 40).
@@ -111,10 +112,10 @@ if(SPHLUB_HAVE_H5PY)
 endif()
 if(SPHLUB_PVPYTHON AND SPHLUB_XVFB AND SPHLUB_HAVE_H5PY)
   add_test(NAME clients_paraview_fluid
-    COMMAND ${SPHLUB_XVFB} -a -s "-screen 0 1280x1024x24" ${SPHLUB_PVPYTHON}
+    COMMAND bash ${clients_src}/with_xvfb.sh ${SPHLUB_PVPYTHON}
             ${clients_src}/check_paraview_fluid.py ${clients_fluid_dir})
   set_tests_properties(clients_paraview_fluid PROPERTIES LABELS clients TIMEOUT 300
-    FIXTURES_REQUIRED clients_fluid_run RESOURCE_LOCK xvfb)
+    FIXTURES_REQUIRED clients_fluid_run)
 endif()
 if(SPHLUB_HAVE_H5PY)
   add_test(NAME clients_signals COMMAND bash ${clients_src}/check_signals.sh $<TARGET_FILE:sphlub>

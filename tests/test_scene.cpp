@@ -32,6 +32,7 @@ type = "lubrication"
 type = "repulsion"
 [run]
 strain = 0.01
+transient_strain = 0.005
 [output]
 progress = false
 )";
@@ -121,8 +122,9 @@ TEST(Scene, PhiAtTheLimitRoundsToAPackableCount) {
 }
 
 TEST(Scene, UnpackableVolumeFraction) {
-  // phi 0.55 is allowed but with a large minimum gap the effective packing jams
-  expect_error(kBase, {"spheres.phi=0.55", "spheres.min_gap=0.3"}, "spheres.phi", "");
+  // phi 0.55 is allowed but with a large minimum gap the effective packing jams: min_gap/2
+  // added to the radius gives phi 0.84, so the error names min_gap (issue 18)
+  expect_error(kBase, {"spheres.phi=0.55", "spheres.min_gap=0.3"}, "spheres.min_gap", "");
 }
 
 TEST(Scene, LoadedFilesOverlapsAndUnreadable) {
@@ -146,7 +148,8 @@ TEST(Scene, LoadedFilesOverlapsAndUnreadable) {
 }
 
 TEST(Scene, SetOverridesApplyAndDefaultSceneLoads) {
-  Scene sc = load_scene("", {"walls.gdot_star=100", "lubrication.model=squeeze", "run.strain=0.1"});
+  Scene sc = load_scene("", {"walls.gdot_star=100", "lubrication.model=squeeze", "run.strain=0.1",
+                             "run.transient_strain=0.05"});
   EXPECT_EQ(sc.name, "sph_suspension");
   EXPECT_TRUE(sc.fluid.enabled);
   EXPECT_DOUBLE_EQ(sc.walls.gdot_star, 100.0);

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "io/output_files.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/fluid_trajectory.hpp"
@@ -43,12 +44,6 @@ struct RunOptions {
   long checkpoint_every = 0, stop_after = 0;
 };
 
-void make_out_dir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(dir, "--out", "cannot create the output folder: " + ec.message());
-}
-
 // A scene of the SPH solvent alone (fluid.enabled, no spheres).
 int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
   if (o.checkpoint_every > 0 || o.stop_after > 0)
@@ -61,7 +56,7 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
     std::cerr << fmt::format("running {} steps ({} fluid + {} wall particles) -> {}\n", d.steps,
                              d.n_fluid, d.n_wall, o.out_dir);
   }
-  make_out_dir(o.out_dir);
+  const OutputFolderLock lock(o.out_dir);  // this run owns the folder until it returns
   std::unique_ptr<FluidTrajectoryWriter> traj;
   FluidRun::FrameHook on_frame;
   if (sc.output.trajectory_every > 0) {
@@ -101,6 +96,7 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
         "nominal {:.5g}; {} samples after strain {:g}; min gap {:.3e} a)\n",
         res.eta_r, res.eta_r_err, d.n_spheres, run.spheres().max_radius() / d.dx, res.gdot_eff,
         d.gdot, res.samples_averaged, sc.run.transient_strain, res.min_gap);
+  if (d.n_spheres > 0) std::cout << warnings_text(res.warnings, sc.integrator);
   std::cout << "outputs: " << o.out_dir
             << "/summary.json, timeseries.csv, profiles.csv, profiles.svg, "
             << (d.flow == FluidFlow::kTaylorGreen ? "energy.svg" : "wall_stress.svg")
@@ -114,6 +110,8 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
 }
 
 int cmd_run(const RunOptions& o) {
+  if (o.out_dir.empty())
+    throw InputError("(command line)", "--out", "is empty: give the name of an output folder");
   std::unique_ptr<Simulation> sim_ptr;
   if (!o.restart.empty()) {
     if (!o.scene.empty() || !o.sets.empty())
@@ -137,7 +135,7 @@ int cmd_run(const RunOptions& o) {
                            : fmt::format("running {} steps ({} spheres) -> {}\n",
                                          sim.derived().steps, sim.derived().n, o.out_dir));
   }
-  make_out_dir(o.out_dir);
+  const OutputFolderLock lock(o.out_dir);  // this run owns the folder until it returns
   std::unique_ptr<TrajectoryWriter> traj;
   if (sc.output.trajectory_every > 0)
     traj = std::make_unique<TrajectoryWriter>(
@@ -160,15 +158,7 @@ int cmd_run(const RunOptions& o) {
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
       sim.derived().phi, sim.derived().n, res.steps_done, res.wall_seconds, res.min_gap,
       res.momentum_residual);
-  const RunWarnings& w = res.warnings;
-  if (w.any() || w.substeps_redone > 0) {
-    std::cout << fmt::format(
-        "warnings: {} steps with unconverged sweeps (sweep_tol {:g}, max_sweeps {}), {} steps "
-        "with the sub-step count capped (max_substeps {}), {} samples with a gap below the "
-        "lubrication floor h_min; {} sub-steps redone to resolve closing gaps (normal)\n",
-        w.unconverged_sweeps, sc.integrator.sweep_tol, sc.integrator.max_sweeps, w.substeps_capped,
-        sc.integrator.max_substeps, w.gap_below_floor, w.substeps_redone);
-  }
+  std::cout << warnings_text(res.warnings, sc.integrator);
   std::cout << "outputs: " << o.out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
             << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")
             << (traj ? std::filesystem::path(traj->h5_path()).filename().string() +
@@ -227,11 +217,18 @@ int cmd_plot(const std::string& run_dir, const std::string& out) {
   const std::string python = "/usr/bin/python3";
   if (!std::filesystem::exists(python))
     throw InputError(python, "", "not found: install python3 and python3-matplotlib");
-  const auto script = std::filesystem::temp_directory_path() /
-                      fmt::format("sphlub_plot_run_{}.py", static_cast<long>(::getpid()));
+  // the script goes into a private folder made by mkdtemp (mode 0700, a name nobody can
+  // predict), never to a fixed name in the shared temporary folder
+  std::string tmpl = (std::filesystem::temp_directory_path() / "sphlub_plot_XXXXXX").string();
+  if (::mkdtemp(tmpl.data()) == nullptr)
+    throw InputError(tmpl, "", "cannot create a private temporary folder for the plotting script");
+  const std::filesystem::path script = std::filesystem::path(tmpl) / "plot_run.py";
   {
-    std::ofstream f(script);
-    if (!f) throw InputError(script.string(), "", "cannot write the plotting script");
+    std::ofstream f(script, std::ios::out | std::ios::trunc);
+    if (!f) {
+      std::filesystem::remove_all(tmpl);
+      throw InputError(script.string(), "", "cannot write the plotting script");
+    }
     f << embedded_plot_script();
   }
   auto quote = [](const std::string& a) {
@@ -242,7 +239,8 @@ int cmd_plot(const std::string& run_dir, const std::string& out) {
   std::string cmd = python + " " + quote(script.string()) + " " + quote(run_dir);
   if (!out.empty()) cmd += " --out " + quote(out);
   const int rc = std::system(cmd.c_str());
-  std::filesystem::remove(script);
+  std::error_code ec;
+  std::filesystem::remove_all(tmpl, ec);
   return rc == 0 ? 0 : 2;
 }
 
@@ -293,6 +291,22 @@ int main(int argc, char** argv) {
   plot->add_option("run_dir", run_dir, "the --out folder of a sphlub run")->required();
   plot->add_option("--out", plot_out, "folder for the PNGs (default: the run folder)");
 
+  // a first word that is neither an option nor a subcommand: say so (CLI11 would only say
+  // that a subcommand is required)
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == word;
+    }
+    if (!known) {
+      std::cerr << "sphlub: error: unknown command '" << word << "'; allowed: " << names
+                << " (sphlub --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,9 +11,10 @@ std::string format_number(double x) {
 
 std::string Range::text() const {
   const bool lo_inf = std::isinf(lo), hi_inf = std::isinf(hi);
-  if (lo_inf && hi_inf) return "any finite number";
-  if (hi_inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo);
-  if (lo_inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi);
+  const std::string inf = inf_ok ? ", inf allowed" : ", finite";
+  if (lo_inf && hi_inf) return inf_ok ? "any number" : "any finite number";
+  if (hi_inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo) + inf;
+  if (lo_inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi) + inf;
   return std::string(lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
          (hi_open ? ")" : "]");
 }

@@ -31,15 +31,24 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;
   bool hi_open = false;
+  // Infinity is a value of this key (e.g. "no cap", "never thins"); otherwise every number must
+  // be finite, whatever the interval.
+  bool inf_ok = false;
 
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range positive_or_inf() {
+    return {0.0, std::numeric_limits<double>::infinity(), true, false, true};
+  }
+  static Range at_least_or_inf(double a) {
+    return {a, std::numeric_limits<double>::infinity(), false, false, true};
+  }
   static Range non_negative() {
     return {0.0, std::numeric_limits<double>::infinity(), false, false};
   }
   static Range closed(double a, double b) { return {a, b, false, false}; }
   bool contains(double x) const {
-    if (!std::isfinite(x) && std::isfinite(lo) && std::isfinite(hi)) return false;
     if (std::isnan(x)) return false;
+    if (std::isinf(x) && !inf_ok) return false;
     if (lo_open ? !(x > lo) : !(x >= lo)) return false;
     if (hi_open ? !(x < hi) : !(x <= hi)) return false;
     return true;

@@ -50,6 +50,9 @@ class Effect {
   virtual bool implicit() const { return false; }
   // True if it needs the angular velocities / writes torques.
   virtual bool uses_rotation() const { return false; }
+  // True if it acts between spheres and the plane walls (when the scene has walls): only then do
+  // sphere-wall contacts enter the integrator's sub-step limits for it.
+  virtual bool acts_on_walls() const { return false; }
   virtual std::vector<ParamInfo> parameters() const = 0;
 
   // Evaluates the effect on the current state (explicitly), accumulating into `out`

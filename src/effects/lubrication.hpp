@@ -75,6 +75,7 @@ class Lubrication final : public ImplicitPairEffect {
   std::string_view type() const override { return "lubrication"; }
   double gap_cutoff() const override { return p_.h_cut; }
   bool uses_rotation() const override { return model_ == Model::kBallMelrose; }
+  bool acts_on_walls() const override { return p_.walls; }
   std::vector<ParamInfo> parameters() const override { return describe_params(p_); }
   const LubricationParams& params() const { return p_; }
   const SolventRheology& rheology() const { return rheology_; }

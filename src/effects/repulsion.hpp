@@ -37,6 +37,7 @@ class Repulsion final : public Effect {
 
   std::string_view type() const override { return "repulsion"; }
   double gap_cutoff() const override { return p_.cutoff_tau * p_.tau_inv; }
+  bool acts_on_walls() const override { return p_.walls; }
   std::vector<ParamInfo> parameters() const override { return describe_params(p_); }
   const RepulsionParams& params() const { return p_; }
 

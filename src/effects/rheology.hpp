@@ -31,7 +31,8 @@ struct SolventParams {
     v.choice("rheology", rheology, {"newtonian", "power_law_cutoff", "carreau"},
              "viscosity law applied in the lubrication gaps");
     v.number("gdot_c_star", gdot_c_star, "1",
-             "critical shear rate as 6 pi eta0 a^2 gdot_c / F0 (inf allowed)", Range::positive());
+             "critical shear rate as 6 pi eta0 a^2 gdot_c / F0 (inf: never thins)",
+             Range::positive_or_inf());
     v.number("m", m, "1", "thinning exponent: log-log slope -m above gdot_c (index n = 1 - m)",
              Range{0.0, 1.0, false, true});
     v.number("eta_inf_ratio", eta_inf_ratio, "1", "carreau only: eta_inf / eta0",

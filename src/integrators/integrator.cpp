@@ -75,8 +75,18 @@ void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h) {
 namespace {
 
 // x += h v, wrapped into the box, counting periodic images when the spheres carry them; the
-// orientations (if carried) turn with omega.
+// orientations (if carried) turn with omega. A sphere that would move more than its radius in
+// one drift is refused: pairs could pass through each other between two checks.
 void drift(const Geometry& geo, Spheres& s, double h) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double move = h * s.v[i].norm();
+    if (move > s.radius[i])
+      throw SimulationError(fmt::format(
+          "sphere {} would move {:.4g} a in one step (speed {:.4g} a/t0, step {:.4g} t0), more "
+          "than its radius: spheres could pass through each other; lower integrator.dt (or "
+          "strain_per_step)",
+          i, move, s.v[i].norm(), h));
+  }
   if (s.orientation.size() == s.size())
     for (std::size_t i = 0; i < s.size(); ++i) rotate_orientation(s.orientation[i], s.omega[i], h);
   if (s.image.size() == s.size()) {
@@ -85,6 +95,39 @@ void drift(const Geometry& geo, Spheres& s, double h) {
   } else {
     for (std::size_t i = 0; i < s.size(); ++i) s.x[i] = geo.box.wrap(s.x[i] + h * s.v[i]);
   }
+}
+
+// Rigid spheres must not interpenetrate: lubrication and repulsion keep gaps positive, and a
+// pair that overlaps by more than kOverlapStop of its contact distance (or a sphere that
+// reaches that far into a wall) has passed through the model's protection (a step too long
+// for the approach speed). Shallower negative gaps are counted by the run's gap-floor warning.
+constexpr double kOverlapStop = 0.01;
+
+void check_overlaps(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
+                    double dt) {
+  for (const IndexPair& p : pairs) {
+    const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    const double contact = s.radius[i] + s.radius[j];
+    const double lim = (1.0 - kOverlapStop) * contact;
+    const Vec3 d = geo.box.min_image(s.x[i] - s.x[j]);
+    if (d.squaredNorm() < lim * lim) {
+      const double r = d.norm();
+      const double vn = r > 0.0 ? (s.v[i] - s.v[j]).dot(d / r) : 0.0;
+      throw SimulationError(fmt::format(
+          "spheres {} and {} overlap: surface gap {:.4g} a, more than {:g} % of their contact "
+          "distance (normal relative speed now {:.4g} a/t0, time step {:.4g} t0): the step is "
+          "too long for the approach speed; lower integrator.dt (or strain_per_step)",
+          i, j, r - contact, 100.0 * kOverlapStop, vn, dt));
+    }
+  }
+  if (!geo.walls.enabled) return;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int side = 0; side < 2; ++side)
+      if (geo.wall_gap(s.x[i], s.radius[i], side) < -kOverlapStop * s.radius[i])
+        throw SimulationError(fmt::format(
+            "sphere {} overlaps wall {} (surface gap {:.4g} a; time step {:.4g} t0): lower "
+            "integrator.dt (or strain_per_step)",
+            i, side, geo.wall_gap(s.x[i], s.radius[i], side), dt));
 }
 
 void check_state(const Geometry& geo, const Spheres& s) {
@@ -122,6 +165,7 @@ StepStats Integrator::step(const Geometry& geo, Spheres& s, ForceField& ff, Verl
   StepStats st = p_.type == "explicit" ? step_explicit(geo, s, ff, nl, dt)
                                        : step_splitting(geo, s, ff, nl, dt);
   check_state(geo, s);
+  check_overlaps(geo, s, nl.pairs(), dt);
   return st;
 }
 
@@ -157,7 +201,7 @@ long Integrator::run_sweeps(const Geometry& geo, Spheres& s, ForceField& ff, dou
 }
 
 void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
-                                const std::vector<IndexPair>& pairs, double cut) {
+                                const std::vector<IndexPair>& pairs, double cut, bool walls) {
   contacts_.clear();
   PairGap g;
   for (const IndexPair& p : pairs) {
@@ -165,7 +209,7 @@ void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
     contacts_.push_back(
         {p, false, g.gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), g.d / g.r});
   }
-  if (!geo.walls.enabled) return;
+  if (!(geo.walls.enabled && walls)) return;
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (int side = 0; side < 2; ++side) {
       const double gap = geo.wall_gap(s.x[i], s.radius[i], side);
@@ -201,6 +245,7 @@ double Integrator::substep_limit(const Geometry& geo, const Spheres& s,
   for (const ContactGeom& c : contacts_) {
     double k = 0.0, zeta = 0.0;
     for (const auto& e : ff.effects) {
+      if (c.wall && !e->acts_on_walls()) continue;  // limits only from effects that act here
       if (e->implicit()) {
         zeta += static_cast<const ImplicitPairEffect&>(*e).normal_resistance(geo, s, c.p, c.wall,
                                                                              c.gap, c.n);
@@ -326,6 +371,8 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
   kick_f_.assign(cons.empty() ? 0 : n, Vec3::Zero());
   kick_t_.assign(cons.empty() ? 0 : n, Vec3::Zero());
   pairs_ = &nl.pairs();
+  bool wall_effects = false;  // sphere-wall contacts matter only to effects that act on walls
+  for (const auto& e : ff.effects) wall_effects = wall_effects || e->acts_on_walls();
   // sub-steps chosen afresh from the current state before each one (the gaps change inside dt)
   double t = 0.0;
   long nsub = 0;
@@ -341,7 +388,8 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
       }
       return remaining - h < 1e-9 * dt ? remaining : std::min(h, remaining);
     };
-    build_contacts(geo, s, nl.pairs(), ff.max_gap_cutoff());  // positions fixed until the drift
+    build_contacts(geo, s, nl.pairs(), ff.max_gap_cutoff(),
+                   wall_effects);  // positions fixed until the drift
     double h = clamp(substep_limit(geo, s, ff));
     for (std::size_t i = 0; i < kick_f_.size(); ++i) {
       kick_f_[i].setZero();

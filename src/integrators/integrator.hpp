@@ -6,8 +6,9 @@
 //      N_sweep sweeps of h/N_sweep, N_sweep adapted by halving/doubling until the relative L2
 //      change of the sphere velocities is below sweep_tol (JNNFM 233, 37 (2016) Eq. 16);
 //   3. drift x += h v, forces at the new positions.
-//   The kick comes before the sweeps (as the SPH kick in the group's MCF code) so that a pair
-//   pushed by a force relaxes to the overdamped velocity F/zeta whatever h m_r/zeta is. The
+//   The kick is split into N_sweep equal parts, one before each sweep, so that the sweeps
+//   integrate m dv/dt = F - R v and a pair pushed by a force relaxes to the overdamped velocity
+//   F/zeta whatever h m_r/zeta is. The
 //   step dt is split into n_sub sub-steps where the stiff repulsion needs it:
 //   h^2 k/(m_r + h zeta) <= substep_safety^2 for every repelling pair (k = |dF/ds|, zeta the
 //   lubrication normal resistance); the lubrication itself never limits h.
@@ -65,6 +66,22 @@ struct StepStats {
   double implicit_energy_gain = -1.0;
 };
 
+// Conditions worth a look, counted over a run (either mode) and summarised at its end (not
+// printed per step).
+struct RunWarnings {
+  long unconverged_sweeps = 0;  // steps whose sweeps reached max_sweeps above sweep_tol
+  long substeps_capped = 0;     // steps that needed more than max_substeps sub-steps
+  long substeps_redone = 0;     // sub-steps redone because a gap would have closed too far
+  long gap_below_floor = 0;     // samples with a gap below the lubrication floor h_min
+  bool any() const { return unconverged_sweeps || substeps_capped || gap_below_floor; }
+  // Counts one step's statistics.
+  void add(const StepStats& st, double sweep_tol) {
+    if (st.sweep_error > sweep_tol) ++unconverged_sweeps;
+    if (st.substeps_capped) ++substeps_capped;
+    substeps_redone += st.rejected;
+  }
+};
+
 // q <- exp(h omega / 2) q (quaternion product, w first): the exact rotation by the angle
 // h |omega| about omega (fixed over h), renormalised.
 void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h);
@@ -115,8 +132,9 @@ class Integrator {
   // Sphere pairs and sphere-wall contacts with surface gap below the largest effect cut-off,
   // with their geometry: built once per sub-step (positions do not change until the drift) and
   // used by the sub-step limits and the sweep convergence test.
+  // Sphere-wall contacts only when `walls` (some effect acts on the walls).
   void build_contacts(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
-                      double cut);
+                      double cut, bool walls);
   double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff) const;
   // Largest sub-step the current (post-sweep) velocities allow without closing any gap by
   // more than gap_fraction() of itself.

@@ -389,9 +389,10 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
       kMaxIterations, phi, phi_eff));
 }
 
-std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box, const std::vector<Vec3>& x,
+std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box,
+                                                        const std::vector<Vec3>& x,
                                                         const std::vector<double>& radius,
-                                                        double tolerance) {
+                                                        double tolerance, std::size_t max_pairs) {
   if (radius.size() != x.size())
     throw std::invalid_argument(
         fmt::format("find_overlaps: {} positions but {} radii", x.size(), radius.size()));
@@ -433,15 +434,15 @@ std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box, const st
   const auto& order = grid.order();
   const auto dims = grid.dims();
   std::array<int, 27> nb{};
-  for (int cz = 0; cz < dims[2]; ++cz)
-    for (int cy = 0; cy < dims[1]; ++cy)
-      for (int cx = 0; cx < dims[0]; ++cx) {
+  for (int cz = 0; cz < dims[2] && out.size() < max_pairs; ++cz)
+    for (int cy = 0; cy < dims[1] && out.size() < max_pairs; ++cy)
+      for (int cx = 0; cx < dims[0] && out.size() < max_pairs; ++cx) {
         const int c = grid.index(cx, cy, cz);
         const int m = grid.neighbours({cx, cy, cz}, nb);
-        for (int s = grid.begin(c); s < grid.end(c); ++s) {
+        for (int s = grid.begin(c); s < grid.end(c) && out.size() < max_pairs; ++s) {
           const int i = order[static_cast<std::size_t>(s)];
-          for (int q = 0; q < m; ++q) {
-            for (int t = grid.begin(nb[q]); t < grid.end(nb[q]); ++t) {
+          for (int q = 0; q < m && out.size() < max_pairs; ++q) {
+            for (int t = grid.begin(nb[q]); t < grid.end(nb[q]) && out.size() < max_pairs; ++t) {
               const int j = order[static_cast<std::size_t>(t)];
               if (j <= i) continue;  // each pair once: cells are distinct, stencil symmetric
               const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/effect_registry.hpp"
 #include "io/packing.hpp"
@@ -271,6 +272,18 @@ Scene read_scene(const toml::table& root, const std::string& file) {
     throw InputError(file, "run.steps",
                      "without walls there is no applied strain: give run.steps or run.time");
   }
+  if (sc.walls.enabled && sc.walls.gdot_star > 0.0 && sc.spheres.source != "none" &&
+      sc.run.steps == 0) {
+    const double strain = sc.run.time > 0.0
+                              ? shear_rate_from_star(sc.walls.gdot_star, sc.solvent.eta0) *
+                                    sc.run.time
+                              : sc.run.strain;
+    if (sc.run.transient_strain >= strain)
+      throw InputError(file, "run.transient_strain",
+                       fmt::format("{:g} is not below the run's strain {:g}: no sample would be "
+                                   "averaged after the transient; lower it or lengthen the run",
+                                   sc.run.transient_strain, strain));
+  }
   if (sc.fluid.enabled) {
     check_fluid_scene(sc, file);
   } else {
@@ -287,6 +300,23 @@ Scene read_scene(const toml::table& root, const std::string& file) {
                        "without shear the time step cannot be derived: give dt > 0");
     }
   }
+  // keys the scene's mode does not use are refused rather than silently ignored
+  if (sc.fluid.enabled) {
+    if (const toml::table* t = sub_table(root, "spheres", file)) {
+      for (const char* k : {"stokes", "density"})
+        if (t->contains(k))
+          throw InputError(file, std::string("spheres.") + k,
+                           "has no effect with the SPH fluid: the spheres are neutrally buoyant, "
+                           "their density is the fluid's (fluid.density, or set by "
+                           "fluid.reynolds); remove the key");
+    }
+  } else if (const toml::table* t = sub_table(root, "fluid", file)) {
+    for (const auto& [k, v] : *t)
+      if (k.str() != "enabled")
+        throw InputError(file, "fluid." + std::string(k.str()),
+                         "has no effect without the SPH fluid (fluid.enabled = false: lubrication "
+                         "dynamics); remove the key or set fluid.enabled = true");
+  }
   return sc;
 }
 
@@ -302,13 +332,21 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
                      fmt::format("TOML syntax error at line {}, column {}: {}",
                                  e.source().begin.line, e.source().begin.column, e.description()));
   }
+  if (root.empty() && overrides.empty())
+    throw InputError(name, "",
+                     "the scene is empty (no sections or keys): a scene needs at least [box], "
+                     "[spheres] and [run]; `sphlub scenes` lists examples to start from");
   std::set<std::string> set_keys;
   for (const std::string& ov : overrides) set_keys.insert(apply_override(root, ov));
   Scene sc;
   try {
     sc = read_scene(root, name);
   } catch (const InputError& e) {
-    if (set_keys.count(e.key())) throw InputError("--set", e.key(), e.detail());
+    // an error at a key an override set, or on the path to one (`--set spheres.foo.bar=1`
+    // fails at spheres.foo), is the override's
+    for (const std::string& k : set_keys)
+      if (k == e.key() || k.rfind(e.key() + ".", 0) == 0)
+        throw InputError("--set", e.key(), e.detail());
     throw;
   }
   sc.name = name;
@@ -341,30 +379,91 @@ Scene load_scene(const std::string& spec, const std::vector<std::string>& overri
   return parse_scene(text, name, "", overrides);
 }
 
+namespace {
+
+// The most spheres a scene's packing may hold (the range of spheres.n), and the largest phi it
+// can reach (the range of spheres.phi).
+constexpr double kMaxPackedSpheres = 1e8;
+constexpr double kMaxPackingPhi = 0.55;
+
+// gdot* = 6 pi eta0 a^2 gdot / F0 and the Stokes number take the sphere radius as the unit of
+// length a: under applied shear every radius must be 1 (lengths are given in units of it).
+template <class KeyOf>
+void check_unit_radius(const Scene& sc, const Spheres& s, const std::string& file, KeyOf key_of) {
+  if (!(sc.walls.enabled && sc.walls.gdot_star > 0.0)) return;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::abs(s.radius[i] - 1.0) > 1e-12)
+      throw InputError(file, key_of(i),
+                       fmt::format("radius {} under applied shear: the unit of length a is the "
+                                   "sphere radius (gdot*, St and the repulsion are written for "
+                                   "a = 1), so every radius must be 1; give lengths in units of "
+                                   "the radius",
+                                   format_number(s.radius[i])));
+  }
+}
+
+}  // namespace
+
+double sphere_density(const Scene& sc) {
+  const double gdot0 = sc.geometry().nominal_shear_rate();
+  return sc.spheres.stokes > 0.0 && gdot0 > 0.0 ? sc.spheres.stokes * sc.solvent.eta0 / gdot0
+                                                 : sc.spheres.density;
+}
+
+long packed_sphere_count(const Scene& sc) {
+  const std::string& file = sc.name;
+  const Geometry geo = sc.geometry();
+  const auto& sp = sc.spheres;
+  if (sp.n > 0) return sp.n;
+  // the count is bounded (as spheres.n is) before anything is allocated for it
+  const double v_sphere = 4.0 / 3.0 * kPi * sp.radius * sp.radius * sp.radius;
+  if (sp.phi * geo.box.volume() / v_sphere > kMaxPackedSpheres)
+    throw InputError(file, "box.length",
+                     fmt::format("phi = {:g} in a box of volume {:.6g} a^3 needs {:.3g} spheres, "
+                                 "more than the {:g} a packing may hold: shrink the box or "
+                                 "lower spheres.phi",
+                                 sp.phi, geo.box.volume(), sp.phi * geo.box.volume() / v_sphere,
+                                 kMaxPackedSpheres));
+  long n = 0;
+  try {
+    n = sphere_count_for_phi(geo.box, sp.phi, sp.radius);
+  } catch (const PackingError& e) {
+    throw InputError(file, "spheres.phi", e.what());
+  }
+  // rounding to a whole sphere must not carry phi past what the packing allows
+  if (n > 1 && volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) >
+                   kMaxPackingPhi)
+    --n;
+  return n;
+}
+
 Spheres build_spheres(const Scene& sc) {
   const std::string& file = sc.name;
   const Geometry geo = sc.geometry();
   Spheres s;
   const auto& sp = sc.spheres;
   std::vector<Vec3> vel, omg;
-  const double gdot0 = geo.nominal_shear_rate();
-  const double density =
-      sp.stokes > 0.0 && gdot0 > 0.0 ? sp.stokes * sc.solvent.eta0 / gdot0 : sp.density;
+  const double density = sphere_density(sc);
   if (sp.source == "packing") {
-    long n = sp.n > 0 ? sp.n : sphere_count_for_phi(geo.box, sp.phi, sp.radius);
-    // rounding to a whole sphere must not carry phi past what the packing allows
-    if (sp.n == 0 && n > 1 &&
-        volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) > 0.55)
-      --n;
+    const double v_sphere = 4.0 / 3.0 * kPi * sp.radius * sp.radius * sp.radius;
+    const long n = packed_sphere_count(sc);
     if (n < 1) throw InputError(file, "spheres.phi", "the box holds no sphere at this phi");
     PackingResult pk;
     try {
       pk = generate_packing(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius, sp.min_gap,
                             static_cast<std::uint64_t>(sp.seed));
     } catch (const PackingError& e) {
-      throw InputError(file, sp.n > 0 ? "spheres.n" : "spheres.phi", e.what());
+      // blame min_gap when the spheres fit but not with min_gap/2 added to their radius
+      const double r_eff = sp.radius + 0.5 * sp.min_gap;
+      const double phi_eff = static_cast<double>(n) * 4.0 / 3.0 * kPi * r_eff * r_eff * r_eff /
+                             geo.box.volume();
+      const double phi_n = static_cast<double>(n) * v_sphere / geo.box.volume();
+      const bool gap_too_large = sp.min_gap > 0.0 && phi_eff > kMaxPackingPhi && phi_n <= kMaxPackingPhi;
+      throw InputError(file, gap_too_large ? "spheres.min_gap" : sp.n > 0 ? "spheres.n" : "spheres.phi",
+                       e.what());
     }
     for (const Vec3& x : pk.x) s.add(x, sp.radius, density);
+    check_unit_radius(sc, s, file, [](std::size_t) { return std::string("spheres.radius"); });
   } else {
     const std::string path = sc.directory.empty() || std::filesystem::path(sp.file).is_absolute()
                                  ? sp.file
@@ -387,6 +486,7 @@ Spheres build_spheres(const Scene& sc) {
                         geo.box.length.z()));
       }
     }
+    check_unit_radius(sc, s, path, [](std::size_t i) { return fmt::format("sphere {}", i + 1); });
     vel = ld.v;
     omg = ld.omega;
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -398,13 +498,21 @@ Spheres build_spheres(const Scene& sc) {
                         s.x[i].z(), s.radius[i], geo.box.length.z()));
       }
     }
-    const auto overlaps = find_overlaps(geo.box, s.x, s.radius, 0.0);
+    constexpr std::size_t kMaxListed = 1000;  // bounds the search in a file of coincident spheres
+    const auto overlaps = find_overlaps(geo.box, s.x, s.radius, 0.0, kMaxListed);
     if (!overlaps.empty()) {
       const auto& [p, gap] = overlaps.front();
-      throw InputError(path, fmt::format("spheres {} and {}", p.i + 1, p.j + 1),
-                       fmt::format("overlap (surface gap {:.6g} a; {} overlapping pairs in all): "
-                                   "spheres must not overlap",
-                                   gap, overlaps.size()));
+      std::string more;
+      for (std::size_t k = 1; k < std::min<std::size_t>(overlaps.size(), 5); ++k)
+        more += fmt::format("{}{} and {}", k > 1 ? ", " : "; also ", overlaps[k].first.i + 1,
+                            overlaps[k].first.j + 1);
+      throw InputError(
+          path, fmt::format("spheres {} and {}", p.i + 1, p.j + 1),
+          fmt::format("overlap (surface gap {:.6g} a{}; {} overlapping pairs{}): spheres must not "
+                      "overlap",
+                      gap, more, overlaps.size(),
+                      overlaps.size() >= kMaxListed ? " or more (the search stopped there)"
+                                                    : " in all"));
     }
   }
   // initial velocities

@@ -163,7 +163,7 @@ struct FluidSceneParams {
     v.vector3("body_force", body_force, "a/t0^2", "body force per unit mass (acceleration)");
     v.number("wall_beta_max", wall_beta_max, "1",
              "cap of Morris's extrapolation factor beta = 1 + s_wall/s_fluid at walls (inf: none)",
-             Range{1.0, std::numeric_limits<double>::infinity(), false, false});
+             Range::at_least_or_inf(1.0));
     v.choice("initial", initial, {"rest", "affine", "taylor_green", "uniform"},
              "initial velocity: rest, the walls' linear shear profile, U (sin kx cos ky, "
              "-cos kx sin ky, 0) with k = 2 pi/L_x, or a uniform U along x (fluid particles)");
@@ -180,7 +180,7 @@ struct FluidSceneParams {
     v.number("sphere_beta_max", sphere_beta_max, "1",
              "spheres: cap of Morris's factor beta = 1 + d_c/d_f (inf: none; MCF: 1.5, a slip "
              "of ~13 % on the drag at a/dx = 4)",
-             Range{1.0, std::numeric_limits<double>::infinity(), false, false});
+             Range::at_least_or_inf(1.0));
     v.number("sphere_floor_over_dx", sphere_floor_over_dx, "1",
              "spheres: floor of the fluid particle's distance d_f in beta = 1 + d_c/d_f, over dx "
              "(0: none, beta unbounded as d_f -> 0); bounds beta by 1 + shell/floor",
@@ -275,6 +275,12 @@ Scene load_scene(const std::string& spec, const std::vector<std::string>& overri
 
 // Builds the spheres of a scene (packing or file), checks them, sets initial velocities.
 Spheres build_spheres(const Scene& scene);
+// The spheres' mass density the scene gives (from spheres.stokes under shear, else
+// spheres.density), in eta0^2/(F0 a^2).
+double sphere_density(const Scene& scene);
+// The number of spheres a packing scene (spheres.source = "packing") holds: spheres.n, or the
+// count for spheres.phi in the box. Throws InputError when it is beyond what a packing may hold.
+long packed_sphere_count(const Scene& scene);
 
 // Names of the embedded scenes, and their text ("" if unknown).
 std::vector<std::string> embedded_scene_names();

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -20,6 +21,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "io/output_files.hpp"
 
 namespace sphlub {
 
@@ -86,6 +88,9 @@ std::optional<std::int64_t> parse_int(std::string_view s) {
 
 // All lines of a file; an unreadable file is an InputError naming it.
 std::vector<std::string> read_lines(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "is a directory, not a file: give the path of the sphere file");
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(path, "",
@@ -106,8 +111,9 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
+// Writers write to a temporary beside `path` and rename it into place when complete.
 FilePtr open_for_writing(const std::string& path) {
-  FilePtr f(std::fopen(path.c_str(), "wb"));
+  FilePtr f(std::fopen(temporary_name(path).c_str(), "wb"));
   if (!f) {
     throw InputError(path, "",
                      fmt::format("cannot open the file for writing ({})", std::strerror(errno)));
@@ -119,7 +125,18 @@ void finish_writing(const std::string& path, FilePtr f) {
   // A full disk shows up only as a stream error or at close.
   const bool failed = std::ferror(f.get()) != 0;
   const int rc = std::fclose(f.release());
-  if (failed || rc != 0) throw InputError(path, "", "write error (disk full or I/O error?)");
+  const std::string tmp = temporary_name(path);
+  if (failed || rc != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "", "write error (disk full or I/O error?)");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw InputError(path, "",
+                     fmt::format("cannot move the written file into place ({})",
+                                 std::strerror(err)));
+  }
 }
 
 void check_sizes(const Spheres& s, const char* who) {
@@ -296,6 +313,12 @@ LoadedSpheres read_lammps_data(const std::string& path) {
     }
   }
   if (!n_atoms) throw InputError(path, "header", "missing the 'N atoms' header line");
+  // every atom needs its own line: a header count beyond the file's lines is refused before
+  // anything is allocated for it
+  if (static_cast<std::uint64_t>(*n_atoms) > lines.size())
+    throw InputError(path, "header",
+                     fmt::format("declares {} atoms but the file has only {} lines", *n_atoms,
+                                 lines.size() + 1));
 
   // ---- sections ----
   struct AtomRecord {

@@ -1,5 +1,7 @@
 #include "io/svg_plot.hpp"
 
+#include "io/output_files.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -366,12 +368,7 @@ std::string render_svg_plot(const PlotSpec& spec) {
 }
 
 void write_svg_plot(const std::string& path, const PlotSpec& spec) {
-  const std::string svg = render_svg_plot(spec);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("write_svg_plot: cannot open '" + path + "' for writing");
-  out << svg;
-  out.close();
-  if (!out) throw std::runtime_error("write_svg_plot: error writing '" + path + "'");
+  write_file_atomic(path, render_svg_plot(spec));
 }
 
 }  // namespace sphlub

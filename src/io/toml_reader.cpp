@@ -58,7 +58,7 @@ void TomlReader::number(const char* key, double& x, const char* dim, const char*
     fail(key,
          fmt::format("expected a number ({}; dimension {}), got {}", doc, dim, toml_type_name(*n)));
   }
-  if (std::isnan(v) || !r.contains(v) || (std::isinf(v) && !std::isinf(r.hi))) {
+  if (!r.contains(v)) {
     fail(key, fmt::format("value {} out of range: allowed {} (dimension {}; {})", format_number(v),
                           r.text(), dim, doc));
   }

@@ -3,8 +3,14 @@
 #include <filesystem>
 #include <sstream>
 
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/packing.hpp"
 
 namespace sphlub {
 
@@ -108,7 +114,15 @@ std::vector<Sample> read_series(const h5::File& f, std::size_t nc) {
              gd = f.read_double(g + "gdot_eff"), mg = f.read_double(g + "min_gap"),
              sw = f.read_double(g + "sweeps"), su = f.read_double(g + "substeps"),
              ke = f.read_double(g + "kinetic"), sig = f.read_double(g + "sigma");
-  std::vector<Sample> out(step.size());
+  const std::size_t m = step.size();
+  for (const auto* col : {&strain, &time, &sp, &gd, &mg, &sw, &su, &ke})
+    if (col->size() != m)
+      throw InputError(f.path(), "/run/series", "the sample series differ in length");
+  if (sig.size() != m * nc)
+    throw InputError(f.path(), "/run/series/sigma",
+                     fmt::format("holds {} values, expected {} samples x {} components",
+                                 sig.size(), m, nc));
+  std::vector<Sample> out(m);
   for (std::size_t q = 0; q < out.size(); ++q) {
     Sample& s = out[q];
     s.step = static_cast<long>(step[q]);
@@ -171,15 +185,24 @@ void write_run_state(h5::File& f, const RunState& rs) {
 void read_run_state(const h5::File& f, RunState& rs) {
   const std::string g = "/run";
   auto a = [&](const char* name) { return f.read_attr_double(g, name); };
+  // counters come back as doubles: a whole number in range before it becomes an integer
+  auto count = [&](const char* name) {
+    const double v = a(name);
+    if (!(v >= 0.0 && v <= 1e15 && v == std::floor(v)))
+      throw InputError(f.path(), g + "/" + name,
+                       fmt::format("{} is not a count (a whole number in [0, 1e15])",
+                                   format_number(v)));
+    return static_cast<long>(v);
+  };
   rs.started = a("started") != 0.0;
-  rs.k = static_cast<long>(a("k"));
+  rs.k = count("k");
   rs.wall_impulse_abs = a("wall_impulse_abs");
   rs.sweeps_acc = a("sweeps_acc");
   rs.subs_acc = a("subs_acc");
-  rs.acc_n = static_cast<long>(a("acc_n"));
-  rs.stress_n = static_cast<long>(a("stress_n"));
-  rs.gap_pairs_seen = static_cast<std::size_t>(a("gap_pairs_seen"));
-  rs.fits = static_cast<long>(a("fits"));
+  rs.acc_n = count("acc_n");
+  rs.stress_n = count("stress_n");
+  rs.gap_pairs_seen = static_cast<std::size_t>(count("gap_pairs_seen"));
+  rs.fits = count("fits");
   rs.p0 = vec3(f.read_double(g + "/p0"));
   rs.wall_impulse = vec3(f.read_double(g + "/wall_impulse"));
   rs.sig_acc = f.read_double(g + "/sig_acc");
@@ -191,12 +214,12 @@ void read_run_state(const h5::File& f, RunState& rs) {
   for (std::string line; std::getline(comps, line);)
     if (!line.empty()) r.components.push_back(line);
   r.min_gap = a("min_gap");
-  r.max_sweeps_used = static_cast<long>(a("max_sweeps_used"));
-  r.max_substeps_used = static_cast<long>(a("max_substeps_used"));
-  r.warnings.unconverged_sweeps = static_cast<long>(a("warn_unconverged"));
-  r.warnings.substeps_capped = static_cast<long>(a("warn_capped"));
-  r.warnings.substeps_redone = static_cast<long>(a("warn_redone"));
-  r.warnings.gap_below_floor = static_cast<long>(a("warn_gap_floor"));
+  r.max_sweeps_used = count("max_sweeps_used");
+  r.max_substeps_used = count("max_substeps_used");
+  r.warnings.unconverged_sweeps = count("warn_unconverged");
+  r.warnings.substeps_capped = count("warn_capped");
+  r.warnings.substeps_redone = count("warn_redone");
+  r.warnings.gap_below_floor = count("warn_gap_floor");
   r.profile.fit_intercept = a("profile_fit_intercept");
   r.profile.fit_slope = a("profile_fit_slope");
   r.profile.bulk_margin = a("profile_bulk_margin");
@@ -205,6 +228,13 @@ void read_run_state(const h5::File& f, RunState& rs) {
   r.series = read_series(f, r.components.size());
   const auto s = f.read_double(g + "/gap_s"), vn = f.read_double(g + "/gap_v_n"),
              gl = f.read_double(g + "/gap_gdot_loc");
+  if (vn.size() != s.size() || gl.size() != s.size())
+    throw InputError(f.path(), "/run/gap_s", "the gap-sample arrays differ in length");
+  if (rs.sig_acc.size() != r.components.size() || rs.stress_acc.size() != r.components.size())
+    throw InputError(f.path(), "/run/sig_acc",
+                     "the stress sums do not match the run's components");
+  if (r.profile.count.size() != rs.vx_sum.size())
+    throw InputError(f.path(), "/run/profile_count", "the profile arrays differ in length");
   for (std::size_t q = 0; q < s.size(); ++q) r.gap_samples.push_back({s[q], vn[q], gl[q]});
 }
 
@@ -231,17 +261,96 @@ void write_checkpoint(const std::string& path, const Simulation& sim) {
   if (ec) throw InputError(path, "", "cannot rename the checkpoint into place: " + ec.message());
 }
 
+namespace {
+
+// A checkpoint is input like a scene: its spheres must be a state the scene can have, and its
+// counters must agree with each other, before a run continues from it.
+void check_spheres(const std::string& path, const Scene& sc, const Spheres& s) {
+  const Geometry geo = sc.geometry();
+  const double rho = sphere_density(sc);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto where = [&] { return fmt::format("/spheres (sphere {})", i); };
+    if (!s.x[i].allFinite() || !s.v[i].allFinite() || !s.omega[i].allFinite())
+      throw InputError(path, where(), "a non-finite position or velocity");
+    const double r = s.radius[i];
+    if (!(r > 0.0) || !std::isfinite(r))
+      throw InputError(path, where(), fmt::format("radius {} is not allowed (need > 0)", r));
+    const double m = rho * 4.0 / 3.0 * kPi * r * r * r;
+    if (!(std::abs(s.mass[i] - m) <= 1e-9 * m) ||
+        !(std::abs(s.inertia[i] - 0.4 * m * r * r) <= 1e-9 * 0.4 * m * r * r))
+      throw InputError(path, where(),
+                       fmt::format("mass {:.6g} / moment of inertia {:.6g} differ from what the "
+                                   "checkpoint's scene gives ({:.6g}, {:.6g}): the sphere data and "
+                                   "the scene text do not belong together",
+                                   s.mass[i], s.inertia[i], m, 0.4 * m * r * r));
+    for (int k = 0; k < 3; ++k) {
+      const double L = geo.box.length[k];
+      if (geo.box.periodic[k] ? !(s.x[i][k] >= 0.0 && s.x[i][k] < L)
+                              : (geo.wall_gap(s.x[i], r, 0) < -0.01 * r ||
+                                 geo.wall_gap(s.x[i], r, 1) < -0.01 * r))
+        throw InputError(path, where(),
+                         fmt::format("position {:.6g} along {} lies outside the scene's box "
+                                     "(length {:.6g})",
+                                     s.x[i][k], "xyz"[k], L));
+    }
+  }
+  if (sc.spheres.source == "packing") {
+    const long want = packed_sphere_count(sc);
+    if (static_cast<long>(s.size()) != want)
+      throw InputError(path, "/spheres",
+                       fmt::format("holds {} spheres; the checkpoint's scene packs {}: the sphere "
+                                   "data and the scene text do not belong together",
+                                   s.size(), want));
+  }
+  // the integrator stops a run at an overlap of 1 % of the contact distance; a checkpoint
+  // cannot hold a deeper one (e.g. two spheres at one position)
+  const auto ov = find_overlaps(geo.box, s.x, s.radius, 0.02, 1);
+  if (!ov.empty())
+    throw InputError(path, fmt::format("/spheres (spheres {} and {})", ov[0].first.i, ov[0].first.j),
+                     fmt::format("overlap (surface gap {:.4g} a): not a state a run can reach",
+                                 ov[0].second));
+}
+
+}  // namespace
+
 std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "--restart", "is a directory: give the checkpoint file (checkpoint.h5)");
   const h5::File f(path, h5::File::Mode::kRead);
   if (!f.has_attr("/", "format") || f.read_attr_string("/", "format") != kFormat)
     throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
   Scene sc = parse_scene(f.read_string("/scene/text"), f.read_string("/scene/name"),
                          f.read_string("/scene/directory"));
-  auto sim = std::make_unique<Simulation>(sc, read_spheres(f));
-  sim->set_clock(static_cast<long>(f.read_attr_double("/clock", "steps")),
-                 f.read_attr_double("/clock", "time"));
-  sim->integrator().set_sweep_count(static_cast<long>(f.read_attr_double("/clock", "sweep_count")));
+  Spheres spheres = read_spheres(f);
+  check_spheres(path, sc, spheres);
+  auto sim = std::make_unique<Simulation>(sc, std::move(spheres));
+  const double steps = f.read_attr_double("/clock", "steps");
+  const double time = f.read_attr_double("/clock", "time");
+  const double sweeps = f.read_attr_double("/clock", "sweep_count");
+  const long planned = sim->derived().steps;
+  if (!(steps >= 0.0 && steps <= static_cast<double>(planned) && steps == std::floor(steps)))
+    throw InputError(path, "/clock/steps",
+                     fmt::format("{} is not a step of this run (a whole number in [0, {}])",
+                                 format_number(steps), planned));
+  const double t_expect = steps * sim->derived().dt;
+  if (!std::isfinite(time) || !(std::abs(time - t_expect) <= 1e-6 * std::max(1.0, t_expect)))
+    throw InputError(path, "/clock/time",
+                     fmt::format("{} does not match step {} x dt {:.6g} = {:.6g}",
+                                 format_number(time), static_cast<long>(steps), sim->derived().dt,
+                                 t_expect));
+  if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(sc.integrator.max_sweeps) &&
+        sweeps == std::floor(sweeps)))
+    throw InputError(path, "/clock/sweep_count",
+                     fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
+                                 format_number(sweeps), sc.integrator.max_sweeps));
+  sim->set_clock(static_cast<long>(steps), time);
+  sim->integrator().set_sweep_count(static_cast<long>(sweeps));
   read_run_state(f, sim->run_state());
+  if (sim->run_state().k != static_cast<long>(steps))
+    throw InputError(path, "/run",
+                     fmt::format("the run state is at step {} but the clock at step {}",
+                                 sim->run_state().k, static_cast<long>(steps)));
   return sim;
 }
 

@@ -21,6 +21,7 @@
 #include "kernels/kernels.hpp"
 #include "observables/statistics.hpp"
 #include "sim/report.hpp"
+#include "sim/run_length.hpp"
 
 namespace sphlub {
 
@@ -249,8 +250,17 @@ FluidRun::FluidRun(const Scene& scene) : scene_(scene) {
     d.run_time = d.steps * d.dt;
   } else {
     d.run_time = r.time > 0.0 ? r.time : r.strain / d.gdot;
-    d.steps = std::max(1L, static_cast<long>(std::ceil(d.run_time / dt_max - 1e-9)));
+    d.steps = std::max(1L, checked_step_count(d.run_time / dt_max, scene_.name,
+                                              r.time > 0.0 ? "run.time" : "run.strain",
+                                              r.time > 0.0 ? "run.time / dt" : "run.strain / dt"));
     d.dt = d.run_time / d.steps;  // whole steps ending exactly at the run time
+  }
+  if (with_spheres && d.gdot > 0.0 && scene_.run.transient_strain >= d.gdot * d.run_time) {
+    throw InputError(scene_.name, "run.transient_strain",
+                     fmt::format("the transient (strain {:g}) is not shorter than the run (strain "
+                                 "{:g}): no sample would be averaged; lower run.transient_strain "
+                                 "or lengthen the run",
+                                 scene_.run.transient_strain, d.gdot * d.run_time));
   }
 }
 
@@ -542,8 +552,11 @@ FluidRunResult FluidRun::run(std::ostream* progress, const volatile std::sig_ato
   std::size_t gap_pairs_seen = 0;
   for (long k = 1; k <= d_.steps; ++k) {
     step();
+    if (snl_) res.warnings.add(last_stats_, scene_.integrator.sweep_tol);
     if (k % every == 0 || k == d_.steps) {
       res.series.push_back(sample());
+      if (lub && snl_ && res.series.back().min_gap < lub->params().h_min)
+        ++res.warnings.gap_below_floor;
       if (lub && snl_ && k > transient_steps) {
         // spread the sample budget over the samples still to come (as Simulation::run)
         const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
@@ -789,6 +802,9 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   j += "\"steps_done\":" + std::to_string(res.steps_done);
   j += ",\"time\":" + json_number(run.time());
   j += ",\"interrupted\":" + std::string(res.interrupted ? "true" : "false");
+  if (d.n_spheres > 0) {
+    j += ",\"warnings\":" + warnings_json(res.warnings);
+  }
   j += ",\"wall_seconds\":" + json_number(res.wall_seconds);
   j += ",\"particle_steps_per_second\":" +
        json_number(res.steps_done * n_part / std::max(res.wall_seconds, 1e-9));

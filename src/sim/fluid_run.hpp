@@ -111,6 +111,7 @@ struct FluidRunResult {
   std::vector<double> virial_xz_component;  // per effect (components[1..]): -W_xz / V
   // (s, |n.v|, gdot_loc) of lubricated pairs after the transient (output.gap_samples at most)
   std::vector<GapSample> gap_samples;
+  RunWarnings warnings;  // the sphere integrator's (suspensions)
 };
 
 class FluidRun {

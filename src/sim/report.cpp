@@ -9,16 +9,30 @@
 
 #include "core/error.hpp"
 #include "io/json.hpp"
+#include "io/output_files.hpp"
 #include "io/svg_plot.hpp"
 
 namespace sphlub {
 
 void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "", "cannot open the output file for writing");
-  out << text;
-  out.close();
-  if (!out) throw InputError(path, "", "error while writing the output file (disk full?)");
+  write_file_atomic(path, text);
+}
+
+std::string warnings_json(const RunWarnings& w) {
+  return "{\"unconverged_sweep_steps\":" + std::to_string(w.unconverged_sweeps) +
+         ",\"substeps_capped_steps\":" + std::to_string(w.substeps_capped) +
+         ",\"substeps_redone\":" + std::to_string(w.substeps_redone) +
+         ",\"samples_gap_below_h_min\":" + std::to_string(w.gap_below_floor) + "}";
+}
+
+std::string warnings_text(const RunWarnings& w, const IntegratorParams& ip) {
+  if (!w.any() && w.substeps_redone == 0) return "";
+  return fmt::format(
+      "warnings: {} steps with unconverged sweeps (sweep_tol {:g}, max_sweeps {}), {} steps "
+      "with the sub-step count capped (max_substeps {}), {} samples with a gap below the "
+      "lubrication floor h_min; {} sub-steps redone to resolve closing gaps (normal)\n",
+      w.unconverged_sweeps, ip.sweep_tol, ip.max_sweeps, w.substeps_capped, ip.max_substeps,
+      w.gap_below_floor, w.substeps_redone);
 }
 
 std::string sections_text(const ParamSections& secs) {
@@ -293,17 +307,16 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   }
   j += "},\n";
   j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) +
-       ",\"steps\":" + std::to_string(res.steps) + ",\"dt\":" + json_number(d.dt) +
+       ",\"steps\":" + std::to_string(res.steps) + ",\"steps_done\":" +
+       std::to_string(res.steps_done) +
+       ",\"interrupted\":" + std::string(res.interrupted ? "true" : "false") +
+       ",\"dt\":" + json_number(d.dt) +
        ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
   j += "\"min_gap\":" + json_number(res.min_gap) +
        ",\"momentum_residual\":" + json_number(res.momentum_residual) +
        ",\"max_sweeps_used\":" + std::to_string(res.max_sweeps_used) +
        ",\"max_substeps_used\":" + std::to_string(res.max_substeps_used) + ",\n";
-  const RunWarnings& w = res.warnings;
-  j += "\"warnings\":{\"unconverged_sweep_steps\":" + std::to_string(w.unconverged_sweeps) +
-       ",\"substeps_capped_steps\":" + std::to_string(w.substeps_capped) +
-       ",\"substeps_redone\":" + std::to_string(w.substeps_redone) +
-       ",\"samples_gap_below_h_min\":" + std::to_string(w.gap_below_floor) + "},\n";
+  j += "\"warnings\":" + warnings_json(res.warnings) + ",\n";
   j += "\"wall_seconds\":" + json_number(res.wall_seconds) + ",\n";
   j += "\"scene\":" + describe_json(sim) + "\n}\n";
   write_file((fs::path(dir) / "summary.json").string(), j);

@@ -15,6 +15,10 @@ std::string sections_text(const ParamSections& secs);  // "[section]" then one r
 std::string sections_json(const ParamSections& secs);  // {"section":{"key":{value,default,dim}}}
 // Writes `text` to `path` (InputError naming the path if it cannot).
 void write_file(const std::string& path, const std::string& text);
+// The integrator's warnings of a run (either mode) as a JSON object, and as the CLI's line
+// ("" when there is nothing to report).
+std::string warnings_json(const RunWarnings& w);
+std::string warnings_text(const RunWarnings& w, const IntegratorParams& ip);
 
 // Every effect and parameter with value, default and dimension; fields allocated; cut-offs;
 // units; derived quantities. The same text heads every output.

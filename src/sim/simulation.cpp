@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "effects/lubrication.hpp"
 #include "observables/statistics.hpp"
+#include "sim/run_length.hpp"
 
 namespace sphlub {
 
@@ -58,13 +59,25 @@ void Simulation::init() {
   d.wall_speed = geo_.walls.speed;
   d.dt = scene_.integrator.dt > 0.0 ? scene_.integrator.dt
                                     : scene_.integrator.strain_per_step / d.gdot;
+  const char* dt_key = scene_.integrator.dt > 0.0 ? "integrator.dt" : "integrator.strain_per_step";
   d.steps = scene_.run.steps > 0 ? scene_.run.steps
             : scene_.run.time > 0.0
-                ? static_cast<long>(std::ceil(scene_.run.time / d.dt - 1e-9))
-                : static_cast<long>(std::ceil(scene_.run.strain / (d.gdot * d.dt) - 1e-9));
+                ? checked_step_count(scene_.run.time / d.dt, file, "run.time",
+                                     fmt::format("run.time / {}", dt_key))
+                : checked_step_count(scene_.run.strain / (d.gdot * d.dt), file, "run.strain",
+                                     fmt::format("run.strain / {}", dt_key));
   d.transient_steps =
-      d.gdot > 0.0 ? static_cast<long>(std::ceil(scene_.run.transient_strain / (d.gdot * d.dt)))
+      d.gdot > 0.0 ? checked_step_count(scene_.run.transient_strain / (d.gdot * d.dt), file,
+                                        "run.transient_strain",
+                                        fmt::format("run.transient_strain / {}", dt_key), 0.0)
                    : 0;
+  if (d.gdot > 0.0 && d.transient_steps >= d.steps) {
+    throw InputError(file, "run.transient_strain",
+                     fmt::format("the transient ({} steps, strain {:g}) is not shorter than the "
+                                 "run ({} steps): no sample would be averaged; lower "
+                                 "run.transient_strain or lengthen the run",
+                                 d.transient_steps, scene_.run.transient_strain, d.steps));
+  }
   d.pair_cutoff = nl_.cutoff();
   d.stokes = spheres_.size() > 0
                  ? spheres_.mass[0] / (4.0 / 3.0 * kPi) * d.gdot / scene_.solvent.eta0
@@ -198,9 +211,7 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
                                 static_cast<std::size_t>(k / every), budget, res.gap_samples);
       }
     }
-    if (st.sweep_error > scene_.integrator.sweep_tol) ++res.warnings.unconverged_sweeps;
-    if (st.substeps_capped) ++res.warnings.substeps_capped;
-    if (st.rejected > 0) res.warnings.substeps_redone += st.rejected;
+    res.warnings.add(st, scene_.integrator.sweep_tol);
     const auto now = clock::now();
     // on a terminal one line updated in place twice a second, otherwise a plain line at the
     // interval (files, CI)

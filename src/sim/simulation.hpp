@@ -51,15 +51,6 @@ struct VelocityProfile {
   double bulk_margin = 0.0;
 };
 
-// Conditions worth a look, counted over a run and summarised at its end (not printed per step).
-struct RunWarnings {
-  long unconverged_sweeps = 0;  // steps whose sweeps reached max_sweeps above sweep_tol
-  long substeps_capped = 0;     // steps that needed more than max_substeps sub-steps
-  long substeps_redone = 0;     // sub-steps redone because a gap would have closed too far
-  long gap_below_floor = 0;     // samples with a gap below the lubrication floor h_min
-  bool any() const { return unconverged_sweeps || substeps_capped || gap_below_floor; }
-};
-
 struct RunResult {
   std::vector<Sample> series;
   std::vector<std::string> components;
