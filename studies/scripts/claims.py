@@ -237,6 +237,37 @@ def main() -> int:
                                   "eta_r_sph_err": r["eta_r_err"], "eta_r_ld": l["eta_r"],
                                   "eta_r_ld_err": l["eta_r_err"], "ratio": q, "ratio_err": e})
 
+    # finite size: the seed's box (seedbox, L = 32 a) against the same curves at L = 16 a
+    # (fig3_top), point by point and by their slopes over the whole window and the top decade
+    finite = []
+    tseed = load(res, "seedbox")
+    if tseed and t3:
+        for key in sorted({(r["solvent"], r["gdot_c_over_gdot_in_max"], r["m"]) for r in tseed},
+                          key=str):
+            match = dict(zip(("solvent", "gdot_c_over_gdot_in_max", "m"), key))
+            big = {r["gdot_in_star"]: r for r in tseed if all(r[k] == v for k, v in match.items())}
+            small = {r["gdot_in_star"]: r for r in t3 if all(r[k] == v for k, v in match.items())}
+            rates = sorted(set(big) & set(small))
+            if not rates:
+                continue
+            diffs = [(big[g]["eta_r"] - small[g]["eta_r"]) /
+                     math.hypot(big[g]["eta_r_err"], small[g]["eta_r_err"]) for g in rates]
+            ratios = [big[g]["eta_r"] / small[g]["eta_r"] for g in rates]
+            fits = {}
+            for name, lo in (("window", 0.0), ("top_decade", 11.3 * 0.999)):
+                fits[name] = {str(L): analysis.fit_curve([r for r in rows_ if r["gdot_in_star"] >= lo])
+                              for L, rows_ in ((32, list(big.values())), (16, list(small.values())))}
+            finite.append({"solvent": key[0], "ratio": key[1], "m": key[2], "rates": rates,
+                           "eta_r_32": [big[g]["eta_r"] for g in rates],
+                           "eta_r_32_err": [big[g]["eta_r_err"] for g in rates],
+                           "eta_r_16": [small[g]["eta_r"] for g in rates],
+                           "eta_r_16_err": [small[g]["eta_r_err"] for g in rates],
+                           "difference_sigma": diffs, "ratio_32_over_16": ratios,
+                           "slip_32": [big[g]["gdot_eff_over_nominal"] for g in rates],
+                           "slip_16": [small[g]["gdot_eff_over_nominal"] for g in rates],
+                           "fits": fits,
+                           "b_difference_sigma": {n: sep(f["32"], f["16"]) for n, f in fits.items()}})
+
     needs = {"i": ["fig3_top"], "ii": ["fig3_top"], "iii": ["fig3_top"], "iv": ["fig3_bottom"],
              "v": ["fig4"], "vi": ["supp"]}
     for c in out:
@@ -246,6 +277,7 @@ def main() -> int:
             c["status"] = "incomplete (" + ", ".join(f"{t}: {p['done']} of {p['needed']} points"
                                                      for t, p in missing) + f"; so far {c['status']})"
     doc = {"claims": out, "sensitivity": sens, "model": model, "cost": cost, "sph_vs_ld": sph_vs_ld,
+           "finite_size": finite,
            "criteria": __doc__}
     Path(a.json).write_text(json.dumps(doc, indent=1) + "\n")
     md = md_table(["claim", "status", "measured"],
@@ -278,6 +310,21 @@ def main() -> int:
                        [[x["solvent"], f"{x['gdot_in_star']:g}",
                          pm(x["eta_r_sph"], x["eta_r_sph_err"]), pm(x["eta_r_ld"], x["eta_r_ld_err"]),
                          pm(x["ratio"], x["ratio_err"])] for x in sph_vs_ld])
+    for x in finite:
+        label = "Newtonian" if x["ratio"] is None else f"ratio {x['ratio']:g}, m = {x['m']:g}"
+        md += ["", f"Finite size, {label}: L = 32 a (seedbox) against L = 16 a (fig3_top); "
+               f"b over the window: L = 32 {fb(x['fits']['window']['32'])}, L = 16 "
+               f"{fb(x['fits']['window']['16'])} ({x['b_difference_sigma']['window']:+.1f} sigma); "
+               f"over the top decade: L = 32 {fb(x['fits']['top_decade']['32'])}, L = 16 "
+               f"{fb(x['fits']['top_decade']['16'])} "
+               f"({x['b_difference_sigma']['top_decade']:+.1f} sigma)"]
+        md += md_table(["gdot*_in", "eta_r L = 32 a", "eta_r L = 16 a", "32 / 16",
+                        "difference / sigma", "gdot_eff / gdot (32, 16)"],
+                       [[f"{g:g}", pm(x["eta_r_32"][k], x["eta_r_32_err"][k]),
+                         pm(x["eta_r_16"][k], x["eta_r_16_err"][k]),
+                         f"{x['ratio_32_over_16'][k]:.4f}", f"{x['difference_sigma'][k]:+.1f}",
+                         f"{x['slip_32'][k]:.3f}, {x['slip_16'][k]:.3f}"]
+                        for k, g in enumerate(x["rates"])])
     Path(a.md).write_text("\n".join(md) + "\n")
     print(f"claims: {sum(c['status'] == 'reproduced' for c in out)} of {len(out)} reproduced, "
           f"{sum(c['status'] == 'not run' for c in out)} not run -> {a.md}")
