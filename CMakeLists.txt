@@ -13,12 +13,28 @@ option(SPHLUB_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SPHLUB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPHLUB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPHLUB_NATIVE "Optimise for the building machine's CPU (-march=native); not portable" OFF)
+option(SPHLUB_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; instruments everything with \
+libFuzzer coverage, ASan and UBSan; scripts/fuzz.sh)" OFF)
+if(SPHLUB_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "SPHLUB_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++, or run scripts/fuzz.sh")
+endif()
 if(SPHLUB_NATIVE)
   add_compile_options(-march=native)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
+if(SPHLUB_FUZZ)
+  # Compile toml++ from its headers instead of linking Debian's (uninstrumented) libtomlplusplus,
+  # so that the TOML parser under the scene reader gives libFuzzer coverage and ASan sees it.
+  set_property(TARGET tomlplusplus::tomlplusplus PROPERTY INTERFACE_COMPILE_OPTIONS "")
+  set_property(TARGET tomlplusplus::tomlplusplus APPEND PROPERTY
+    INTERFACE_COMPILE_DEFINITIONS TOML_HEADER_ONLY=1)
+  # ... with its debug assertions off, as in a release build (fuzz/toml_config.hpp says why)
+  set_property(TARGET tomlplusplus::tomlplusplus APPEND PROPERTY
+    INTERFACE_COMPILE_OPTIONS -include ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/toml_config.hpp)
+endif()
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -42,7 +58,13 @@ message(STATUS "sphlub: OpenMP ${OpenMP_CXX_FOUND}, LAMMPS ${LAMMPS_FOUND}, Open
 add_library(sphlub_warnings INTERFACE)
 target_compile_options(sphlub_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_library(sphlub_sanitizers INTERFACE)
-if(SPHLUB_SANITIZE)
+if(SPHLUB_FUZZ)
+  # Coverage for libFuzzer in every target (fuzz/ links the fuzzer's main), ASan, and UBSan that
+  # aborts on its first report so that libFuzzer keeps the input; libstdc++'s cheap checks too.
+  target_compile_options(sphlub_sanitizers INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
+  target_link_options(sphlub_sanitizers INTERFACE -fsanitize=address,undefined)
+elseif(SPHLUB_SANITIZE)
   target_compile_options(sphlub_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(sphlub_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
@@ -69,6 +91,12 @@ add_custom_command(OUTPUT ${SPHLUB_PLOT_EMBEDDED}
   COMMENT "Embedding scripts/plot_run.py")
 add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED} ${SPHLUB_PLOT_EMBEDDED})
 add_library(sphlub::core ALIAS sphlub_core)
+if(SPHLUB_FUZZ)
+  # clang ignores `#pragma GCC target("avx2,fma")`, under which fluid_pairs.cpp compiles its AVX2
+  # copy of the SPH pair passes, and then refuses the AVX2 intrinsics: give that file AVX2 and FMA
+  # outright. The fuzz targets never run the SPH fluid, so this binary's CPU needs are unchanged.
+  set_source_files_properties(src/sph/fluid_pairs.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+endif()
 target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
   PRIVATE HDF5::HDF5 sphlub_warnings sphlub_sanitizers)
@@ -115,6 +143,10 @@ target_link_libraries(sphlub PRIVATE sphlub::core sphlub_validation CLI11::CLI11
 if(SPHLUB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SPHLUB_FUZZ)
+  enable_testing()  # the bounded fuzz runs are ctest tests (label fuzz), see fuzz/CMakeLists.txt
+  add_subdirectory(fuzz)
 endif()
 if(SPHLUB_BUILD_BENCH)
   find_package(benchmark)

@@ -10,7 +10,10 @@ PKGS=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-dev li
       # under Xvfb, matplotlib; Debian's /usr/bin/python3
       python3-h5py python3-mdanalysis python3-paraview xvfb xauth python3-matplotlib
       # the studies' campaign workflow (studies/Snakefile)
-      snakemake)
+      snakemake
+      # the libFuzzer targets (fuzz/, scripts/fuzz.sh): clang, its libFuzzer and sanitizer
+      # runtimes, llvm-symbolizer for the reports
+      clang libclang-rt-14-dev llvm-14)
 missing=()
 for p in "${PKGS[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

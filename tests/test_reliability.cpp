@@ -516,3 +516,17 @@ TEST(Reliability, CheckpointsAreCheckedOnLoad) {
         << load_error(path);
   }
 }
+
+TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
+  // fuzz/ (scripts/fuzz.sh) found these: array shapes beyond the stored data (std::bad_alloc,
+  // std::length_error, exit 1) and attributes or strings of more than one element read into
+  // one (stack and heap buffer overflows, exit 139). Each must now be a plain input error.
+  const fs::path dir = fs::path(SPHLUB_SOURCE_DIR) / "tests/data/bad_checkpoints";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++n;
+    EXPECT_THROW(restart_from_checkpoint(entry.path().string()), InputError)
+        << entry.path().filename();
+  }
+  EXPECT_EQ(n, 6);
+}

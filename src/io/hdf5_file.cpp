@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -22,10 +23,20 @@ struct Handle {  // closes any HDF5 object id on scope exit
   }
 };
 
+// The element count of a shape; SIZE_MAX when it overflows (a corrupt file's dimensions).
 std::size_t product(const std::vector<std::size_t>& dims) {
   std::size_t n = 1;
-  for (std::size_t d : dims) n *= d;
+  for (std::size_t d : dims) {
+    if (d != 0 && n > std::numeric_limits<std::size_t>::max() / d)
+      return std::numeric_limits<std::size_t>::max();
+    n *= d;
+  }
   return n;
+}
+
+// Elements in the dataspace of an attribute or dataset (-1 if it cannot be read).
+long long element_count(hid_t space) {
+  return static_cast<long long>(H5Sget_simple_extent_npoints(space));
 }
 
 }  // namespace
@@ -117,7 +128,22 @@ std::vector<T> read_array(hid_t file, const std::string& path, const std::string
   std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
   H5Sget_simple_extent_dims(space.id, hd.data(), nullptr);
   std::vector<std::size_t> d(hd.begin(), hd.end());
-  std::vector<T> data(product(d));
+  // the shape comes from the file: before allocating for it, it must fit the bytes the file
+  // stores for the dataset (unfiltered datasets store every element)
+  const std::size_t n = product(d);
+  Handle ftype{H5Dget_type(ds.id), H5Tclose};
+  Handle dcpl{H5Dget_create_plist(ds.id), H5Pclose};
+  const std::size_t elem = ftype.id >= 0 ? H5Tget_size(ftype.id) : 0;
+  const bool unfiltered = dcpl.id >= 0 && H5Pget_nfilters(dcpl.id) == 0;
+  if (n == std::numeric_limits<std::size_t>::max() ||
+      (n > 0 && elem > 0 && n > std::numeric_limits<std::size_t>::max() / elem) ||
+      (unfiltered && n > 0 &&
+       static_cast<unsigned long long>(H5Dget_storage_size(ds.id)) < n * elem &&
+       n * elem > (std::size_t{1} << 20)))
+    throw InputError(path, name,
+                     "the dataset's shape does not fit the data the file stores (a corrupt "
+                     "file?)");
+  std::vector<T> data(n);
   if (!data.empty() && H5Dread(ds.id, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
     throw InputError(path, name, "cannot read the dataset as this type");
   if (dims) *dims = d;
@@ -199,6 +225,11 @@ std::string File::read_attr_string(const std::string& object, const std::string&
   if (a.id < 0) fail(object, "no attribute '" + name + "'");
   Handle type{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + name + "' is not a string");
+  {
+    Handle space{H5Aget_space(a.id), H5Sclose};
+    if (element_count(space.id) != 1)
+      fail(object, "attribute '" + name + "' is not a single string");
+  }
   if (H5Tis_variable_str(type.id) > 0) {
     char* p = nullptr;
     Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
@@ -210,7 +241,7 @@ std::string File::read_attr_string(const std::string& object, const std::string&
     return out;
   }
   std::string s(H5Tget_size(type.id), '\0');
-  H5Aread(a.id, type.id, s.data());
+  if (H5Aread(a.id, type.id, s.data()) < 0) fail(object, "cannot read attribute '" + name + "'");
   s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
   return s;
 }
@@ -221,6 +252,10 @@ std::string File::read_string(const std::string& dataset) const {
   Handle type{H5Dget_type(ds.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0)
     fail(dataset, "not a fixed-length string dataset");
+  {
+    Handle space{H5Dget_space(ds.id), H5Sclose};
+    if (element_count(space.id) != 1) fail(dataset, "not a single string");
+  }
   std::string s(H5Tget_size(type.id), '\0');
   if (H5Dread(ds.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0)
     fail(dataset, "cannot read the string");
@@ -233,6 +268,10 @@ double File::read_attr_double(const std::string& object, const std::string& name
                            H5P_DEFAULT),
            H5Aclose};
   if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  {
+    Handle space{H5Aget_space(a.id), H5Sclose};
+    if (element_count(space.id) != 1) fail(object, "attribute '" + name + "' is not one number");
+  }
   double v = 0.0;
   if (H5Aread(a.id, H5T_NATIVE_DOUBLE, &v) < 0)
     fail(object, "attribute '" + name + "' not numeric");
