@@ -27,7 +27,11 @@ void write_file_atomic(const std::string& path, std::string_view text) {
                                  std::strerror(errno)));
   const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
+  move_into_place(tmp, path, !wrote || !closed);
+}
+
+void move_into_place(const std::string& tmp, const std::string& path, bool write_failed) {
+  if (write_failed) {
     std::remove(tmp.c_str());
     throw InputError(path, "", "error while writing the output file (disk full or I/O error?)");
   }

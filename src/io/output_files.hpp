@@ -19,6 +19,9 @@ void write_file_atomic(const std::string& path, std::string_view text);
 
 // The temporary name write_file_atomic uses for `path` (same folder, so rename stays atomic).
 std::string temporary_name(const std::string& path);
+// Renames the finished temporary `tmp` over `path`; when `write_failed` (or the rename fails)
+// removes it and throws InputError(path, ...).
+void move_into_place(const std::string& tmp, const std::string& path, bool write_failed);
 
 class OutputFolderLock {
  public:

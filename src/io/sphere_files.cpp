@@ -125,18 +125,7 @@ void finish_writing(const std::string& path, FilePtr f) {
   // A full disk shows up only as a stream error or at close.
   const bool failed = std::ferror(f.get()) != 0;
   const int rc = std::fclose(f.release());
-  const std::string tmp = temporary_name(path);
-  if (failed || rc != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path, "", "write error (disk full or I/O error?)");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw InputError(path, "",
-                     fmt::format("cannot move the written file into place ({})",
-                                 std::strerror(err)));
-  }
+  move_into_place(temporary_name(path), path, failed || rc != 0);
 }
 
 void check_sizes(const Spheres& s, const char* who) {
