@@ -21,8 +21,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!(s.radius[i] > 0.0) || !std::isfinite(s.radius[i]) || !(s.density[i] > 0.0) ||
           !std::isfinite(s.density[i]) || !s.x[i].allFinite() || !s.v[i].allFinite() ||
           !s.omega[i].allFinite())
-        sphlub_fuzz::finding("read_lammps_data: an atom with a non-finite value, or radius or "
-                             "density <= 0");
+        sphlub_fuzz::finding(
+            "read_lammps_data: an atom with a non-finite value, or radius or "
+            "density <= 0");
     }
     for (int k = 0; k < 3; ++k)
       if (!(s.box_lo[k] < s.box_hi[k])) sphlub_fuzz::finding("read_lammps_data: box lo >= hi");

@@ -110,7 +110,8 @@ std::string slurp(const std::string& path) {
 // Runs the CLI; returns its exit status and leaves stdout + stderr in `out`.
 int cli(const std::string& args, std::string& out, const TmpDir& dir) {
   const std::string log = dir / "cli.txt";
-  const int rc = std::system((std::string(SPHLUB_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
+  const int rc =
+      std::system((std::string(SPHLUB_BINARY) + " " + args + " > " + log + " 2>&1").c_str());
   out = slurp(log);
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -131,10 +132,9 @@ TEST(Reliability, NonFiniteNumbersAreRefusedUnlessInfIsAValue) {
 
 TEST(Reliability, RunLengthsBeyondTheStepRangeAreRefused) {
   // 1e-34 per step and 1e300 of strain overflowed the step count (0 steps, exit 0)
-  expect_error(kSheared, {"integrator.strain_per_step=1e-34"}, "scene.toml", "run.strain",
-               "steps");
-  expect_error(kSheared, {"run.strain=1e300", "run.transient_strain=0"}, "scene.toml",
-               "run.strain", "at most");
+  expect_error(kSheared, {"integrator.strain_per_step=1e-34"}, "scene.toml", "run.strain", "steps");
+  expect_error(kSheared, {"run.strain=1e300", "run.transient_strain=0"}, "scene.toml", "run.strain",
+               "at most");
   expect_error(kSheared, {"run.time=1e300"}, "scene.toml", "run.time", "steps");
   // the SPH run's step count from its time-step criteria, the same way
   const InputError e = [] {
@@ -165,10 +165,10 @@ TEST(Reliability, RadiiOtherThanOneAreRefusedUnderShear) {
   expect_error(kSheared, {"spheres.radius=2", "box.length=[20.0, 20.0, 20.0]"}, "scene.toml",
                "spheres.radius", "must be 1");
   // without applied shear radii are free (e.g. a LAMMPS cross-check of polydisperse spheres)
-  EXPECT_NO_THROW(Simulation(parse_scene(kSheared, "s", "",
-                                         {"walls.gdot_star=0", "spheres.radius=2",
-                                          "box.length=[20.0, 20.0, 20.0]", "run.steps=1",
-                                          "integrator.dt=1e-3"})));
+  EXPECT_NO_THROW(Simulation(
+      parse_scene(kSheared, "s", "",
+                  {"walls.gdot_star=0", "spheres.radius=2", "box.length=[20.0, 20.0, 20.0]",
+                   "run.steps=1", "integrator.dt=1e-3"})));
   TmpDir dir("radius");
   {
     std::ofstream f(dir / "r.csv");
@@ -193,8 +193,7 @@ TEST(Reliability, KeysWithoutEffectInTheModeAreRefused) {
 
 TEST(Reliability, AHugeBoxIsAnInputErrorBeforeAnyAllocation) {
   // exited 1 with no file or key (the count was computed outside the error path)
-  expect_error(kSheared, {"box.length=[1e4, 1e4, 1e4]"}, "scene.toml", "box.length",
-               "more than");
+  expect_error(kSheared, {"box.length=[1e4, 1e4, 1e4]"}, "scene.toml", "box.length", "more than");
 }
 
 TEST(Reliability, FileReadersBoundTheirWork) {
@@ -348,8 +347,8 @@ std::string head_on_scene(const TmpDir& dir, double speed, double gap, const std
   {
     std::ofstream f(dir / "pair.csv");
     f << "x,y,z,radius,vx,vy,vz,wx,wy,wz\n";
-    f << "4,6,6,1," << 0.5 * speed << ",0,0,0,0,0\n" << 6.0 + gap << ",6,6,1," << -0.5 * speed
-      << ",0,0,0,0,0\n";
+    f << "4,6,6,1," << 0.5 * speed << ",0,0,0,0,0\n"
+      << 6.0 + gap << ",6,6,1," << -0.5 * speed << ",0,0,0,0,0\n";
   }
   return "[box]\nlength = [12.0, 12.0, 12.0]\n[spheres]\nsource = \"csv\"\nfile = \"" +
          (dir / "pair.csv") + "\"\nvelocities = \"file\"\n" + effects +
@@ -398,10 +397,13 @@ TEST(Reliability, AStepLongerThanARadiusIsRefused) {
     std::ofstream f(dir / "pair.csv");
     f << "x,y,z,radius,vx,vy,vz,wx,wy,wz\n2,2,2,1,2000,0,0,0,0,0\n7,7,7,1,0,0,0,0,0,0\n";
   }
-  const std::string text = "[box]\nlength = [10.0, 10.0, 10.0]\n[spheres]\nsource = \"csv\"\n"
-                           "file = \"" + (dir / "pair.csv") + "\"\nvelocities = \"file\"\n"
-                           "[[effects]]\ntype = \"repulsion\"\n[integrator]\ndt = 1e-3\n"
-                           "[run]\nsteps = 2\n";
+  const std::string text =
+      "[box]\nlength = [10.0, 10.0, 10.0]\n[spheres]\nsource = \"csv\"\n"
+      "file = \"" +
+      (dir / "pair.csv") +
+      "\"\nvelocities = \"file\"\n"
+      "[[effects]]\ntype = \"repulsion\"\n[integrator]\ndt = 1e-3\n"
+      "[run]\nsteps = 2\n";
   Simulation sim(parse_scene(text, "far.toml", ""));
   try {
     sim.step();

@@ -79,13 +79,13 @@ namespace {
 // one drift is refused: pairs could pass through each other between two checks.
 void drift(const Geometry& geo, Spheres& s, double h) {
   for (std::size_t i = 0; i < s.size(); ++i) {
+    if (h * h * s.v[i].squaredNorm() <= s.radius[i] * s.radius[i]) continue;
     const double move = h * s.v[i].norm();
-    if (move > s.radius[i])
-      throw SimulationError(fmt::format(
-          "sphere {} would move {:.4g} a in one step (speed {:.4g} a/t0, step {:.4g} t0), more "
-          "than its radius: spheres could pass through each other; lower integrator.dt (or "
-          "strain_per_step)",
-          i, move, s.v[i].norm(), h));
+    throw SimulationError(fmt::format(
+        "sphere {} would move {:.4g} a in one step (speed {:.4g} a/t0, step {:.4g} t0), more "
+        "than its radius: spheres could pass through each other; lower integrator.dt (or "
+        "strain_per_step)",
+        i, move, s.v[i].norm(), h));
   }
   if (s.orientation.size() == s.size())
     for (std::size_t i = 0; i < s.size(); ++i) rotate_orientation(s.orientation[i], s.omega[i], h);
@@ -97,12 +97,7 @@ void drift(const Geometry& geo, Spheres& s, double h) {
   }
 }
 
-// Rigid spheres must not interpenetrate: lubrication and repulsion keep gaps positive, and a
-// pair that overlaps by more than kOverlapStop of its contact distance (or a sphere that
-// reaches that far into a wall) has passed through the model's protection (a step too long
-// for the approach speed). Shallower negative gaps are counted by the run's gap-floor warning.
-constexpr double kOverlapStop = 0.01;
-
+// No listed pair overlapping by more than kOverlapStop of its contact distance.
 void check_overlaps(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
                     double dt) {
   for (const IndexPair& p : pairs) {
@@ -120,16 +115,10 @@ void check_overlaps(const Geometry& geo, const Spheres& s, const std::vector<Ind
           i, j, r - contact, 100.0 * kOverlapStop, vn, dt));
     }
   }
-  if (!geo.walls.enabled) return;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    for (int side = 0; side < 2; ++side)
-      if (geo.wall_gap(s.x[i], s.radius[i], side) < -kOverlapStop * s.radius[i])
-        throw SimulationError(fmt::format(
-            "sphere {} overlaps wall {} (surface gap {:.4g} a; time step {:.4g} t0): lower "
-            "integrator.dt (or strain_per_step)",
-            i, side, geo.wall_gap(s.x[i], s.radius[i], side), dt));
 }
 
+// Finite state inside the channel, and no sphere reaching more than kOverlapStop of its radius
+// into a wall.
 void check_state(const Geometry& geo, const Spheres& s) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!s.x[i].allFinite() || !s.v[i].allFinite() || !s.omega[i].allFinite()) {
@@ -140,6 +129,12 @@ void check_state(const Geometry& geo, const Spheres& s) {
           fmt::format("sphere {} left the channel (z = {:.6g}, walls at 0 and {:.6g})", i,
                       s.x[i].z(), geo.box.length.z()));
     }
+    for (int side = 0; geo.walls.enabled && side < 2; ++side)
+      if (geo.wall_gap(s.x[i], s.radius[i], side) < -kOverlapStop * s.radius[i])
+        throw SimulationError(fmt::format(
+            "sphere {} overlaps wall {} (surface gap {:.4g} a): the step is too long for its "
+            "approach speed; lower integrator.dt (or strain_per_step)",
+            i, side, geo.wall_gap(s.x[i], s.radius[i], side)));
   }
 }
 

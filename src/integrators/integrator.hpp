@@ -66,6 +66,13 @@ struct StepStats {
   double implicit_energy_gain = -1.0;
 };
 
+// Rigid spheres must not interpenetrate: lubrication and repulsion keep gaps positive, and a
+// pair that overlaps by more than this fraction of its contact distance (or a sphere that
+// reaches that far into a wall) has passed through the model's protection (a step too long for
+// the approach speed): the integrator stops the run there, and a checkpoint holding such a
+// state is refused. Shallower negative gaps are counted by the run's gap-floor warning.
+inline constexpr double kOverlapStop = 0.01;
+
 // Conditions worth a look, counted over a run (either mode) and summarised at its end (not
 // printed per step).
 struct RunWarnings {

@@ -22,9 +22,9 @@ void write_file_atomic(const std::string& path, std::string_view text) {
   const std::string tmp = temporary_name(path);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f)
-    throw InputError(path, "",
-                     fmt::format("cannot open the output file for writing ({})",
-                                 std::strerror(errno)));
+    throw InputError(
+        path, "",
+        fmt::format("cannot open the output file for writing ({})", std::strerror(errno)));
   const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const bool closed = std::fclose(f) == 0;
   move_into_place(tmp, path, !wrote || !closed);
@@ -38,9 +38,9 @@ void move_into_place(const std::string& tmp, const std::string& path, bool write
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     std::remove(tmp.c_str());
-    throw InputError(path, "",
-                     fmt::format("cannot move the finished output file into place ({})",
-                                 std::strerror(err)));
+    throw InputError(
+        path, "",
+        fmt::format("cannot move the finished output file into place ({})", std::strerror(err)));
   }
 }
 
@@ -51,14 +51,13 @@ OutputFolderLock::OutputFolderLock(const std::string& folder, const std::string&
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw InputError(folder, option, "cannot create the output folder: " + ec.message());
-  if (!fs::is_directory(folder, ec))
-    throw InputError(folder, option, "exists and is not a folder");
+  if (!fs::is_directory(folder, ec)) throw InputError(folder, option, "exists and is not a folder");
   const std::string path = (fs::path(folder) / kFileName).string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw InputError(folder, option,
-                     fmt::format("cannot create the lock file {} ({})", kFileName,
-                                 std::strerror(errno)));
+    throw InputError(
+        folder, option,
+        fmt::format("cannot create the lock file {} ({})", kFileName, std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     char buf[32] = {};

@@ -389,8 +389,7 @@ PackingResult generate_packing(const Box& box_in, bool walls_z, int n, double ra
       kMaxIterations, phi, phi_eff));
 }
 
-std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box,
-                                                        const std::vector<Vec3>& x,
+std::vector<std::pair<IndexPair, double>> find_overlaps(const Box& box, const std::vector<Vec3>& x,
                                                         const std::vector<double>& radius,
                                                         double tolerance, std::size_t max_pairs) {
   if (radius.size() != x.size())

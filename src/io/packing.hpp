@@ -22,8 +22,8 @@
 // e.g. ~0.3 s for N = 10^4. Effective phi near 0.6 (large min_gap, or thin slabs between walls)
 // can jam: reported as PackingError. The packing is amorphous, not equilibrated hard spheres.
 #pragma once
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -77,7 +77,7 @@ int sphere_count_for_phi(const Box& box, double phi, double radius);
 // At most `max_pairs` are returned: the search stops at the max_pairs-th overlap found, so a file
 // of many coincident spheres costs O(max_pairs), not O(N^2) time and memory.
 std::vector<std::pair<IndexPair, double>> find_overlaps(
-    const Box& box, const std::vector<Vec3>& x, const std::vector<double>& radius,
-    double tolerance, std::size_t max_pairs = std::numeric_limits<std::size_t>::max());
+    const Box& box, const std::vector<Vec3>& x, const std::vector<double>& radius, double tolerance,
+    std::size_t max_pairs = std::numeric_limits<std::size_t>::max());
 
 }  // namespace sphlub

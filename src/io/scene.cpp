@@ -274,10 +274,9 @@ Scene read_scene(const toml::table& root, const std::string& file) {
   }
   if (sc.walls.enabled && sc.walls.gdot_star > 0.0 && sc.spheres.source != "none" &&
       sc.run.steps == 0) {
-    const double strain = sc.run.time > 0.0
-                              ? shear_rate_from_star(sc.walls.gdot_star, sc.solvent.eta0) *
-                                    sc.run.time
-                              : sc.run.strain;
+    const double strain =
+        sc.run.time > 0.0 ? shear_rate_from_star(sc.walls.gdot_star, sc.solvent.eta0) * sc.run.time
+                          : sc.run.strain;
     if (sc.run.transient_strain >= strain)
       throw InputError(file, "run.transient_strain",
                        fmt::format("{:g} is not below the run's strain {:g}: no sample would be "
@@ -407,7 +406,7 @@ void check_unit_radius(const Scene& sc, const Spheres& s, const std::string& fil
 double sphere_density(const Scene& sc) {
   const double gdot0 = sc.geometry().nominal_shear_rate();
   return sc.spheres.stokes > 0.0 && gdot0 > 0.0 ? sc.spheres.stokes * sc.solvent.eta0 / gdot0
-                                                 : sc.spheres.density;
+                                                : sc.spheres.density;
 }
 
 long packed_sphere_count(const Scene& sc) {
@@ -431,8 +430,8 @@ long packed_sphere_count(const Scene& sc) {
     throw InputError(file, "spheres.phi", e.what());
   }
   // rounding to a whole sphere must not carry phi past what the packing allows
-  if (n > 1 && volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) >
-                   kMaxPackingPhi)
+  if (n > 1 &&
+      volume_fraction(geo.box, geo.walls.enabled, static_cast<int>(n), sp.radius) > kMaxPackingPhi)
     --n;
   return n;
 }
@@ -454,12 +453,14 @@ Spheres build_spheres(const Scene& sc) {
                             static_cast<std::uint64_t>(sp.seed));
     } catch (const PackingError& e) {
       // blame min_gap when the spheres fit but not with min_gap/2 added to their radius
-      const double r_eff = sp.radius + 0.5 * sp.min_gap;
-      const double phi_eff = static_cast<double>(n) * 4.0 / 3.0 * kPi * r_eff * r_eff * r_eff /
-                             geo.box.volume();
       const double phi_n = static_cast<double>(n) * v_sphere / geo.box.volume();
-      const bool gap_too_large = sp.min_gap > 0.0 && phi_eff > kMaxPackingPhi && phi_n <= kMaxPackingPhi;
-      throw InputError(file, gap_too_large ? "spheres.min_gap" : sp.n > 0 ? "spheres.n" : "spheres.phi",
+      const double phi_eff = phi_n * std::pow(1.0 + 0.5 * sp.min_gap / sp.radius, 3);
+      const bool gap_too_large =
+          sp.min_gap > 0.0 && phi_eff > kMaxPackingPhi && phi_n <= kMaxPackingPhi;
+      throw InputError(file,
+                       gap_too_large ? "spheres.min_gap"
+                       : sp.n > 0    ? "spheres.n"
+                                     : "spheres.phi",
                        e.what());
     }
     for (const Vec3& x : pk.x) s.add(x, sp.radius, density);
@@ -508,11 +509,11 @@ Spheres build_spheres(const Scene& sc) {
                             overlaps[k].first.j + 1);
       throw InputError(
           path, fmt::format("spheres {} and {}", p.i + 1, p.j + 1),
-          fmt::format("overlap (surface gap {:.6g} a{}; {} overlapping pairs{}): spheres must not "
-                      "overlap",
-                      gap, more, overlaps.size(),
-                      overlaps.size() >= kMaxListed ? " or more (the search stopped there)"
-                                                    : " in all"));
+          fmt::format(
+              "overlap (surface gap {:.6g} a{}; {} overlapping pairs{}): spheres must not "
+              "overlap",
+              gap, more, overlaps.size(),
+              overlaps.size() >= kMaxListed ? " or more (the search stopped there)" : " in all"));
     }
   }
   // initial velocities

@@ -119,9 +119,9 @@ std::vector<Sample> read_series(const h5::File& f, std::size_t nc) {
     if (col->size() != m)
       throw InputError(f.path(), "/run/series", "the sample series differ in length");
   if (sig.size() != m * nc)
-    throw InputError(f.path(), "/run/series/sigma",
-                     fmt::format("holds {} values, expected {} samples x {} components",
-                                 sig.size(), m, nc));
+    throw InputError(
+        f.path(), "/run/series/sigma",
+        fmt::format("holds {} values, expected {} samples x {} components", sig.size(), m, nc));
   std::vector<Sample> out(m);
   for (std::size_t q = 0; q < out.size(); ++q) {
     Sample& s = out[q];
@@ -189,9 +189,9 @@ void read_run_state(const h5::File& f, RunState& rs) {
   auto count = [&](const char* name) {
     const double v = a(name);
     if (!(v >= 0.0 && v <= 1e15 && v == std::floor(v)))
-      throw InputError(f.path(), g + "/" + name,
-                       fmt::format("{} is not a count (a whole number in [0, 1e15])",
-                                   format_number(v)));
+      throw InputError(
+          f.path(), g + "/" + name,
+          fmt::format("{} is not a count (a whole number in [0, 1e15])", format_number(v)));
     return static_cast<long>(v);
   };
   rs.started = a("started") != 0.0;
@@ -231,8 +231,7 @@ void read_run_state(const h5::File& f, RunState& rs) {
   if (vn.size() != s.size() || gl.size() != s.size())
     throw InputError(f.path(), "/run/gap_s", "the gap-sample arrays differ in length");
   if (rs.sig_acc.size() != r.components.size() || rs.stress_acc.size() != r.components.size())
-    throw InputError(f.path(), "/run/sig_acc",
-                     "the stress sums do not match the run's components");
+    throw InputError(f.path(), "/run/sig_acc", "the stress sums do not match the run's components");
   if (r.profile.count.size() != rs.vx_sum.size())
     throw InputError(f.path(), "/run/profile_count", "the profile arrays differ in length");
   for (std::size_t q = 0; q < s.size(); ++q) r.gap_samples.push_back({s[q], vn[q], gl[q]});
@@ -286,8 +285,8 @@ void check_spheres(const std::string& path, const Scene& sc, const Spheres& s) {
     for (int k = 0; k < 3; ++k) {
       const double L = geo.box.length[k];
       if (geo.box.periodic[k] ? !(s.x[i][k] >= 0.0 && s.x[i][k] < L)
-                              : (geo.wall_gap(s.x[i], r, 0) < -0.01 * r ||
-                                 geo.wall_gap(s.x[i], r, 1) < -0.01 * r))
+                              : (geo.wall_gap(s.x[i], r, 0) < -kOverlapStop * r ||
+                                 geo.wall_gap(s.x[i], r, 1) < -kOverlapStop * r))
         throw InputError(path, where(),
                          fmt::format("position {:.6g} along {} lies outside the scene's box "
                                      "(length {:.6g})",
@@ -302,13 +301,13 @@ void check_spheres(const std::string& path, const Scene& sc, const Spheres& s) {
                                    "data and the scene text do not belong together",
                                    s.size(), want));
   }
-  // the integrator stops a run at an overlap of 1 % of the contact distance; a checkpoint
-  // cannot hold a deeper one (e.g. two spheres at one position)
-  const auto ov = find_overlaps(geo.box, s.x, s.radius, 0.02, 1);
+  // the integrator stops a run at an overlap of kOverlapStop of the contact distance; a
+  // checkpoint cannot hold a deeper one (e.g. two spheres at one position)
+  const auto ov = find_overlaps(geo.box, s.x, s.radius, kOverlapStop * 2.0 * s.max_radius(), 1);
   if (!ov.empty())
-    throw InputError(path, fmt::format("/spheres (spheres {} and {})", ov[0].first.i, ov[0].first.j),
-                     fmt::format("overlap (surface gap {:.4g} a): not a state a run can reach",
-                                 ov[0].second));
+    throw InputError(
+        path, fmt::format("/spheres (spheres {} and {})", ov[0].first.i, ov[0].first.j),
+        fmt::format("overlap (surface gap {:.4g} a): not a state a run can reach", ov[0].second));
 }
 
 }  // namespace
@@ -335,10 +334,10 @@ std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
                                  format_number(steps), planned));
   const double t_expect = steps * sim->derived().dt;
   if (!std::isfinite(time) || !(std::abs(time - t_expect) <= 1e-6 * std::max(1.0, t_expect)))
-    throw InputError(path, "/clock/time",
-                     fmt::format("{} does not match step {} x dt {:.6g} = {:.6g}",
-                                 format_number(time), static_cast<long>(steps), sim->derived().dt,
-                                 t_expect));
+    throw InputError(
+        path, "/clock/time",
+        fmt::format("{} does not match step {} x dt {:.6g} = {:.6g}", format_number(time),
+                    static_cast<long>(steps), sim->derived().dt, t_expect));
   if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(sc.integrator.max_sweeps) &&
         sweeps == std::floor(sweeps)))
     throw InputError(path, "/clock/sweep_count",

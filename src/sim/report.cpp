@@ -307,8 +307,8 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   }
   j += "},\n";
   j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) +
-       ",\"steps\":" + std::to_string(res.steps) + ",\"steps_done\":" +
-       std::to_string(res.steps_done) +
+       ",\"steps\":" + std::to_string(res.steps) +
+       ",\"steps_done\":" + std::to_string(res.steps_done) +
        ",\"interrupted\":" + std::string(res.interrupted ? "true" : "false") +
        ",\"dt\":" + json_number(d.dt) +
        ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
