@@ -498,8 +498,7 @@ TEST(Reliability, CheckpointsAreCheckedOnLoad) {
   for (double steps : {1e15, -3.0}) {
     // a step counter outside the run
     auto sim = stopped(sc, build_spheres(sc));
-    sim->set_clock(static_cast<long>(steps), 0.0);
-    sim->run_state().k = static_cast<long>(steps);
+    sim->set_clock(static_cast<long>(steps), 0.0, true, static_cast<long>(steps));
     write_checkpoint(path, *sim);
     EXPECT_NE(load_error(path).find("/clock/steps"), std::string::npos) << load_error(path);
   }

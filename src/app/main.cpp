@@ -16,7 +16,6 @@
 #include "io/output_files.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"
-#include "sim/fluid_trajectory.hpp"
 #include "sim/report.hpp"
 #include "sim/simulation.hpp"
 #include "sim/trajectory.hpp"
@@ -44,33 +43,11 @@ struct RunOptions {
   long checkpoint_every = 0, stop_after = 0;
 };
 
-// A scene of the SPH solvent alone (fluid.enabled, no spheres).
-int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
-  if (o.checkpoint_every > 0 || o.stop_after > 0)
-    throw InputError(sc.name, o.checkpoint_every > 0 ? "--checkpoint-every" : "--stop-after",
-                     "checkpoints are not available for fluid-only scenes yet");
-  FluidRun run(sc);
+// What `run` prints for an SPH scene (the fluid alone or the suspension).
+void print_fluid_result(const FluidRun& run, const FluidRunResult& res, const RunOptions& o,
+                        bool trajectory) {
+  const Scene& sc = run.scene();
   const FluidDerived& d = run.derived();
-  if (!o.quiet) {
-    std::cerr << run.describe_text();
-    std::cerr << fmt::format("running {} steps ({} fluid + {} wall particles) -> {}\n", d.steps,
-                             d.n_fluid, d.n_wall, o.out_dir);
-  }
-  const OutputFolderLock lock(o.out_dir);  // this run owns the folder until it returns
-  std::unique_ptr<FluidTrajectoryWriter> traj;
-  FluidRun::FrameHook on_frame;
-  if (sc.output.trajectory_every > 0) {
-    traj = std::make_unique<FluidTrajectoryWriter>(o.out_dir, run);
-    on_frame = [&traj](const FluidRun& r) { traj->frame(r); };
-  }
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  const bool progress = sc.output.progress && !o.quiet;
-  FluidRunResult res = run.run(progress ? &std::cerr : nullptr, &g_stop_signal,
-                               ::isatty(STDERR_FILENO) != 0, on_frame);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  write_fluid_outputs(o.out_dir, run, res);
   const double n = static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary);
   std::cout << fmt::format("SPH {}: {} steps to t = {:.6g} in {:.1f} s ({:.3g} particle-steps/s)\n",
                            d.n_spheres > 0 ? "suspension" : "fluid", res.steps_done, run.time(),
@@ -104,72 +81,104 @@ int cmd_run_fluid(const Scene& sc, const RunOptions& o) {
                     ? ", eta_r_vs_strain.svg, gap_samples.csv, gap_shear_rates.svg, "
                       "spheres_final.csv"
                     : "")
-            << (traj ? ", trajectory.h5 (H5MD) + .xdmf (ParaView)" : "") << "\n";
-  if (res.interrupted && g_stop_signal) return 128 + static_cast<int>(g_stop_signal);
-  return 0;
+            << (trajectory ? ", trajectory.h5 (H5MD) + .xdmf (ParaView)" : "") << "\n";
 }
 
-int cmd_run(const RunOptions& o) {
-  if (o.out_dir.empty())
-    throw InputError("(command line)", "--out", "is empty: give the name of an output folder");
-  std::unique_ptr<Simulation> sim_ptr;
-  if (!o.restart.empty()) {
-    if (!o.scene.empty() || !o.sets.empty())
-      throw InputError(o.restart, "--restart",
-                       "a restart continues the checkpoint's own scene: give no SCENE or --set");
-    sim_ptr = restart_from_checkpoint(o.restart);
-  } else {
-    Scene sc = load_scene(o.scene, o.sets);
-    if (sc.fluid.enabled) return cmd_run_fluid(sc, o);
-    sim_ptr = std::make_unique<Simulation>(sc);
-  }
-  Simulation& sim = *sim_ptr;
-  const Scene& sc = sim.scene();
-  const bool progress = sc.output.progress && !o.quiet;
-  sim.set_progress_tty(::isatty(STDERR_FILENO) != 0);
-  const long done = sim.run_state().k;
-  if (!o.quiet) {
-    std::cerr << describe_text(sim);
-    std::cerr << (done > 0 ? fmt::format("continuing from step {} of {} ({} spheres) -> {}\n", done,
-                                         sim.derived().steps, sim.derived().n, o.out_dir)
-                           : fmt::format("running {} steps ({} spheres) -> {}\n",
-                                         sim.derived().steps, sim.derived().n, o.out_dir));
-  }
-  const OutputFolderLock lock(o.out_dir);  // this run owns the folder until it returns
-  std::unique_ptr<TrajectoryWriter> traj;
-  if (sc.output.trajectory_every > 0)
-    traj = std::make_unique<TrajectoryWriter>(
-        o.out_dir, sim, done > 0 ? fmt::format("trajectory_from_step{}", done) : "trajectory");
-  CheckpointWriter ckpt(o.out_dir, o.checkpoint_every);
-  ObserverList observers;
-  observers.add(traj.get());
-  observers.add(&ckpt);
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  sim.set_stop(&g_stop_signal, o.stop_after);
-  RunResult res = sim.run(progress ? &std::cerr : nullptr, &observers);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  if (res.interrupted) write_checkpoint(ckpt.path(), sim);
-  write_run_outputs(o.out_dir, sim, res);
+// What `run` prints for lubrication dynamics.
+void print_ld_result(const Simulation& sim, const RunResult& res, const RunOptions& o,
+                     bool trajectory) {
   std::cout << fmt::format(
       "eta_r = {:.4f} +- {:.4f}  (gdot_eff = {:.5g}, nominal {:.5g}; gdot* = {:.4g}; phi = {:.4f}; "
       "N = {}; {} steps in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
       sim.derived().phi, sim.derived().n, res.steps_done, res.wall_seconds, res.min_gap,
       res.momentum_residual);
-  std::cout << warnings_text(res.warnings, sc.integrator);
+  std::cout << warnings_text(res.warnings, sim.scene().integrator);
   std::cout << "outputs: " << o.out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
             << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")
-            << (traj ? std::filesystem::path(traj->h5_path()).filename().string() +
-                           " (H5MD) + .xdmf (ParaView), "
-                     : "")
-            << "*.svg\n";
-  if (res.interrupted) {
+            << (trajectory ? "trajectory.h5 (H5MD) + .xdmf (ParaView), " : "") << "*.svg\n";
+}
+
+// One path for every mode: build (or restart) the run, own the output folder, attach the
+// trajectory and checkpoint observers, drive it with the signal handlers installed, write the
+// outputs, and on an early stop the checkpoint to continue from.
+int cmd_run(const RunOptions& o) {
+  if (o.out_dir.empty())
+    throw InputError("(command line)", "--out", "is empty: give the name of an output folder");
+  std::unique_ptr<Run> run;
+  if (!o.restart.empty()) {
+    if (!o.scene.empty() || !o.sets.empty())
+      throw InputError(o.restart, "--restart",
+                       "a restart continues the checkpoint's own scene: give no SCENE or --set");
+    run = restart_run(o.restart);
+  } else {
+    const Scene sc = load_scene(o.scene, o.sets);
+    if (sc.fluid.enabled)
+      run = std::make_unique<FluidRun>(sc);
+    else
+      run = std::make_unique<Simulation>(sc);
+  }
+  const Scene& sc = run->scene();
+  auto* sim = dynamic_cast<Simulation*>(run.get());
+  auto* fluid = dynamic_cast<FluidRun*>(run.get());
+  const bool progress = sc.output.progress && !o.quiet;
+  run->set_progress_tty(::isatty(STDERR_FILENO) != 0);
+  const long done = run->loop_steps();
+  if (!o.quiet) {
+    std::cerr << run->describe();
+    const std::string what =
+        sim ? fmt::format("{} spheres", sim->derived().n)
+            : fmt::format("{} fluid + {} wall particles{}", fluid->derived().n_fluid,
+                          fluid->derived().n_wall,
+                          fluid->derived().n_spheres > 0
+                              ? fmt::format(", {} spheres of {} boundary particles",
+                                            fluid->derived().n_spheres, fluid->derived().n_boundary)
+                              : "");
+    std::cerr << (done > 0 ? fmt::format("continuing from step {} of {} ({}) -> {}\n", done,
+                                         run->planned_steps(), what, o.out_dir)
+                           : fmt::format("running {} steps ({}) -> {}\n", run->planned_steps(),
+                                         what, o.out_dir));
+  }
+  const OutputFolderLock lock(o.out_dir);  // this run owns the folder until it returns
+  std::unique_ptr<TrajectoryWriter> traj;
+  if (sc.output.trajectory_every > 0) traj = std::make_unique<TrajectoryWriter>(o.out_dir, *run);
+  CheckpointWriter ckpt(o.out_dir, o.checkpoint_every);
+  ObserverList observers;
+  observers.add(traj.get());
+  observers.add(&ckpt);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  run->set_stop(&g_stop_signal, o.stop_after);
+  std::ostream* out = progress ? &std::cerr : nullptr;
+  bool interrupted = false;
+  long steps_done = 0;
+  if (sim) {
+    const RunResult res = sim->run(out, &observers);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (res.interrupted) write_checkpoint(ckpt.path(), *run);
+    write_run_outputs(o.out_dir, *sim, res);
+    print_ld_result(*sim, res, o, traj != nullptr);
+    interrupted = res.interrupted;
+    steps_done = res.steps_done;
+  } else {
+    const FluidRunResult res = fluid->run(out, &observers);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (res.interrupted) write_checkpoint(ckpt.path(), *run);
+    write_fluid_outputs(o.out_dir, *fluid, res);
+    print_fluid_result(*fluid, res, o, traj != nullptr);
+    interrupted = res.interrupted;
+    steps_done = res.steps_done;
+  }
+  if (traj && traj->continued())
+    std::cout << fmt::format("trajectory.h5 continued from step {} (frames after it dropped)\n",
+                             done);
+  if (interrupted) {
     std::cout << fmt::format(
         "stopped at step {} of {}{}; checkpoint {}; continue with: sphlub run --restart {} --out "
         "{}\n",
-        res.steps_done, sim.derived().steps,
+        steps_done, run->planned_steps(),
         g_stop_signal ? fmt::format(" by signal {}", static_cast<int>(g_stop_signal)) : "",
         ckpt.path(), ckpt.path(), o.out_dir);
     if (g_stop_signal) return 128 + static_cast<int>(g_stop_signal);

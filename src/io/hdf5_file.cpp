@@ -43,12 +43,15 @@ long long element_count(hid_t space) {
 
 File::File(const std::string& path, Mode mode) : path_(path) {
   silence();
-  hid_t id = mode == Mode::kRead ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
-                                 : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t id = mode == Mode::kRead        ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
+             : mode == Mode::kReadWrite ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
+                                        : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
+                                                    H5P_DEFAULT);
   if (id < 0)
     throw InputError(path, "",
-                     mode == Mode::kRead ? "cannot open as an HDF5 file for reading"
-                                         : "cannot create the HDF5 file");
+                     mode == Mode::kRead        ? "cannot open as an HDF5 file for reading"
+                     : mode == Mode::kReadWrite ? "cannot open as an HDF5 file for appending"
+                                                : "cannot create the HDF5 file");
   id_ = id;
 }
 
@@ -381,6 +384,30 @@ void File::append(const std::string& dataset, const std::vector<double>& frame) 
 }
 void File::append(const std::string& dataset, const std::vector<std::int64_t>& frame) {
   append_frame(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64, frame);
+}
+
+std::size_t File::frames(const std::string& dataset) const {
+  Handle ds{H5Dopen2(static_cast<hid_t>(id_), dataset.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) fail(dataset, "no such dataset");
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1) fail(dataset, "not a time series");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+  return static_cast<std::size_t>(dims[0]);
+}
+
+void File::truncate(const std::string& dataset, std::size_t frames) {
+  Handle ds{H5Dopen2(static_cast<hid_t>(id_), dataset.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) fail(dataset, "no such dataset");
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1) fail(dataset, "not a time series");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+  if (frames >= dims[0]) return;
+  dims[0] = frames;
+  if (H5Dset_extent(ds.id, dims.data()) < 0) fail(dataset, "cannot truncate the time series");
 }
 
 void File::flush() {

@@ -94,6 +94,14 @@ bool FluidNeighbors::update(const Box& box, const std::vector<Vec3>& x, double* 
   return true;
 }
 
+std::vector<Vec3> FluidNeighbors::build_positions() const {
+  const std::size_t n = order_.size();
+  std::vector<Vec3> out(n);
+  for (std::size_t s = 0; s < n; ++s)
+    out[static_cast<std::size_t>(order_[s])] = Vec3(ref_[s], ref_[n + s], ref_[2 * n + s]);
+  return out;
+}
+
 void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
   const double rc = cutoff_ + skin_;
   for (int k = 0; k < 3; ++k) {

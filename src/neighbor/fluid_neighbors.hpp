@@ -70,6 +70,11 @@ class FluidNeighbors {
   // not depend on the thread count. Lasts until the next rebuild.
   void partition_rows(const std::uint8_t* keep, std::vector<std::int64_t>& split);
 
+  // The wrapped positions of the last build in the caller's numbering (empty before the first
+  // build). update(box, build_positions(), y, stride, true) rebuilds exactly this list (same
+  // slots, rows and images), which is how a restarted run gets back the list it had.
+  std::vector<Vec3> build_positions() const;
+
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }
   std::size_t pairs() const { return entries_.size(); }

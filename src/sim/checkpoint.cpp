@@ -10,7 +10,9 @@
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/output_files.hpp"
 #include "io/packing.hpp"
+#include "sim/fluid_run.hpp"
 
 namespace sphlub {
 
@@ -48,6 +50,8 @@ std::vector<double> column(const std::vector<T>& rows, F get) {
   for (const T& r : rows) out.push_back(get(r));
   return out;
 }
+
+}  // namespace
 
 void write_spheres(h5::File& f, const Spheres& s) {
   f.write("/spheres/x", s.x);
@@ -87,6 +91,8 @@ Spheres read_spheres(const h5::File& f) {
     throw InputError(f.path(), "/spheres", "sphere arrays differ in length");
   return s;
 }
+
+namespace {
 
 void write_series(h5::File& f, const std::vector<Sample>& ss, std::size_t nc) {
   const std::string g = "/run/series/";
@@ -140,11 +146,11 @@ std::vector<Sample> read_series(const h5::File& f, std::size_t nc) {
   return out;
 }
 
-void write_run_state(h5::File& f, const RunState& rs) {
+void write_run_state(h5::File& f, const RunState& rs, bool started, long k) {
   const std::string g = "/run";
   f.make_group(g);
-  f.write_attr(g, "started", rs.started ? 1.0 : 0.0);
-  f.write_attr(g, "k", static_cast<double>(rs.k));
+  f.write_attr(g, "started", started ? 1.0 : 0.0);
+  f.write_attr(g, "k", static_cast<double>(k));
   f.write_attr(g, "wall_impulse_abs", rs.wall_impulse_abs);
   f.write_attr(g, "sweeps_acc", rs.sweeps_acc);
   f.write_attr(g, "subs_acc", rs.subs_acc);
@@ -182,7 +188,7 @@ void write_run_state(h5::File& f, const RunState& rs) {
           {gs.size()});
 }
 
-void read_run_state(const h5::File& f, RunState& rs) {
+void read_run_state(const h5::File& f, RunState& rs, bool& started, long& k) {
   const std::string g = "/run";
   auto a = [&](const char* name) { return f.read_attr_double(g, name); };
   // counters come back as doubles: a whole number in range before it becomes an integer
@@ -194,8 +200,8 @@ void read_run_state(const h5::File& f, RunState& rs) {
           fmt::format("{} is not a count (a whole number in [0, 1e15])", format_number(v)));
     return static_cast<long>(v);
   };
-  rs.started = a("started") != 0.0;
-  rs.k = count("k");
+  started = a("started") != 0.0;
+  k = count("k");
   rs.wall_impulse_abs = a("wall_impulse_abs");
   rs.sweeps_acc = a("sweeps_acc");
   rs.subs_acc = a("subs_acc");
@@ -239,34 +245,38 @@ void read_run_state(const h5::File& f, RunState& rs) {
 
 }  // namespace
 
-void write_checkpoint(const std::string& path, const Simulation& sim) {
+void write_checkpoint(const std::string& path, const Run& run) {
   const std::string tmp = path + ".tmp";
   {
     h5::File f(tmp, h5::File::Mode::kTruncate);
     f.write_attr("/", "format", std::string(kFormat));
     f.write_attr("/", "sphlub_version", std::string(SPHLUB_VERSION));
-    f.write_string("/scene/text", sim.scene().source_text);
-    f.write_string("/scene/name", sim.scene().name);
-    f.write_string("/scene/directory", sim.scene().directory);
-    f.write_attr("/clock", "steps", static_cast<double>(sim.step_count()));
-    f.write_attr("/clock", "time", sim.time());
-    f.write_attr("/clock", "sweep_count", static_cast<double>(sim.integrator().sweep_count()));
-    write_spheres(f, sim.spheres());
-    write_run_state(f, sim.run_state());
+    f.write_attr("/", "mode", std::string(run.mode()));
+    f.write_string("/scene/text", run.scene().source_text);
+    f.write_string("/scene/name", run.scene().name);
+    f.write_string("/scene/directory", run.scene().directory);
+    f.write_attr("/clock", "steps", static_cast<double>(run.step_count()));
+    f.write_attr("/clock", "time", run.time());
+    run.save(f);
     f.flush();
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(path, "", "cannot rename the checkpoint into place: " + ec.message());
+  move_into_place(tmp, path, false);
+}
+
+void Simulation::save(h5::File& f) const {
+  f.write_attr("/clock", "sweep_count", static_cast<double>(integrator_.sweep_count()));
+  write_spheres(f, spheres_);
+  write_run_state(f, rs_, loop_started(), loop_steps());
 }
 
 namespace {
 
 // A checkpoint is input like a scene: its spheres must be a state the scene can have, and its
 // counters must agree with each other, before a run continues from it.
-void check_spheres(const std::string& path, const Scene& sc, const Spheres& s) {
+}  // namespace
+
+void check_spheres(const std::string& path, const Scene& sc, const Spheres& s, double rho) {
   const Geometry geo = sc.geometry();
-  const double rho = sphere_density(sc);
   for (std::size_t i = 0; i < s.size(); ++i) {
     const auto where = [&] { return fmt::format("/spheres (sphere {})", i); };
     if (!s.x[i].allFinite() || !s.v[i].allFinite() || !s.omega[i].allFinite())
@@ -310,9 +320,36 @@ void check_spheres(const std::string& path, const Scene& sc, const Spheres& s) {
         fmt::format("overlap (surface gap {:.4g} a): not a state a run can reach", ov[0].second));
 }
 
-}  // namespace
+void Simulation::load(const h5::File& f) {
+  const std::string& path = f.path();
+  Spheres spheres = read_spheres(f);
+  check_spheres(path, scene_, spheres, sphere_density(scene_));
+  if (spheres.size() != spheres_.size())
+    throw InputError(path, "/spheres",
+                     fmt::format("holds {} spheres; the checkpoint's scene has {}: the sphere data "
+                                 "and the scene text do not belong together",
+                                 spheres.size(), spheres_.size()));
+  spheres_ = std::move(spheres);
+  nl_.update(geo_.box, spheres_.x, true);
+  evaluate();
+  const double sweeps = f.read_attr_double("/clock", "sweep_count");
+  if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(scene_.integrator.max_sweeps) &&
+        sweeps == std::floor(sweeps)))
+    throw InputError(path, "/clock/sweep_count",
+                     fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
+                                 format_number(sweeps), scene_.integrator.max_sweeps));
+  integrator_.set_sweep_count(static_cast<long>(sweeps));
+  bool started = false;
+  long k = 0;
+  read_run_state(f, rs_, started, k);
+  if (k != step_count_)
+    throw InputError(path, "/run",
+                     fmt::format("the run state is at step {} but the clock at step {}", k,
+                                 step_count_));
+  set_clock(step_count_, time_, started, k);
+}
 
-std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
+std::unique_ptr<Run> restart_run(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "--restart", "is a directory: give the checkpoint file (checkpoint.h5)");
@@ -321,36 +358,47 @@ std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
     throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
   Scene sc = parse_scene(f.read_string("/scene/text"), f.read_string("/scene/name"),
                          f.read_string("/scene/directory"));
-  Spheres spheres = read_spheres(f);
-  check_spheres(path, sc, spheres);
-  auto sim = std::make_unique<Simulation>(sc, std::move(spheres));
+  std::unique_ptr<Run> run;
+  if (sc.fluid.enabled) {
+    run = std::make_unique<FluidRun>(sc);
+  } else {
+    // the spheres of the checkpoint, so that a scene whose spheres come from a file that has
+    // changed since still restarts (the scene's own spheres are not built)
+    Spheres spheres = read_spheres(f);
+    check_spheres(path, sc, spheres, sphere_density(sc));
+    run = std::make_unique<Simulation>(sc, std::move(spheres));
+  }
+  if (f.has_attr("/", "mode") && f.read_attr_string("/", "mode") != run->mode())
+    throw InputError(path, "mode",
+                     fmt::format("the checkpoint says mode '{}', its scene gives '{}'",
+                                 f.read_attr_string("/", "mode"), run->mode()));
   const double steps = f.read_attr_double("/clock", "steps");
   const double time = f.read_attr_double("/clock", "time");
-  const double sweeps = f.read_attr_double("/clock", "sweep_count");
-  const long planned = sim->derived().steps;
+  const long planned = run->planned_steps();
   if (!(steps >= 0.0 && steps <= static_cast<double>(planned) && steps == std::floor(steps)))
     throw InputError(path, "/clock/steps",
                      fmt::format("{} is not a step of this run (a whole number in [0, {}])",
                                  format_number(steps), planned));
-  const double t_expect = steps * sim->derived().dt;
+  const double dt = run->time_step();
+  const double t_expect = steps * dt;
   if (!std::isfinite(time) || !(std::abs(time - t_expect) <= 1e-6 * std::max(1.0, t_expect)))
-    throw InputError(
-        path, "/clock/time",
-        fmt::format("{} does not match step {} x dt {:.6g} = {:.6g}", format_number(time),
-                    static_cast<long>(steps), sim->derived().dt, t_expect));
-  if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(sc.integrator.max_sweeps) &&
-        sweeps == std::floor(sweeps)))
-    throw InputError(path, "/clock/sweep_count",
-                     fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
-                                 format_number(sweeps), sc.integrator.max_sweeps));
-  sim->set_clock(static_cast<long>(steps), time);
-  sim->integrator().set_sweep_count(static_cast<long>(sweeps));
-  read_run_state(f, sim->run_state());
-  if (sim->run_state().k != static_cast<long>(steps))
-    throw InputError(path, "/run",
-                     fmt::format("the run state is at step {} but the clock at step {}",
-                                 sim->run_state().k, static_cast<long>(steps)));
-  return sim;
+    throw InputError(path, "/clock/time",
+                     fmt::format("{} does not match step {} x dt {:.6g} = {:.6g}",
+                                 format_number(time), static_cast<long>(steps), dt, t_expect));
+  run->set_clock(static_cast<long>(steps), time, false, 0);
+  run->load(f);
+  return run;
+}
+
+std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
+  std::unique_ptr<Run> run = restart_run(path);
+  if (auto* sim = dynamic_cast<Simulation*>(run.get())) {
+    run.release();
+    return std::unique_ptr<Simulation>(sim);
+  }
+  throw InputError(path, "mode",
+                   fmt::format("a checkpoint of an {} run, not of lubrication dynamics",
+                               run->mode()));
 }
 
 }  // namespace sphlub

@@ -1,15 +1,18 @@
-// A run of the SPH solvent alone (a scene with fluid.enabled and no spheres): builds the lattice
-// of fluid particles and the wall layers from the scene, picks the time step from the SPH
-// criteria, advances with velocity Verlet (src/sph/fluid.hpp), and measures what the analytic
-// flows of src/observables/analytic_flows.hpp predict: velocity profiles, wall shear stress,
-// kinetic energy, density fluctuation. Used by `sphlub run` / `describe` and by the SPH
-// validation cases, so the shipped example scenes are the validated configurations.
+// A run of an SPH scene (fluid.enabled): the SPH solvent alone, or with spheres the SPH
+// suspension of the seed paper. Builds the lattice of fluid particles and the wall layers from
+// the scene (sim/fluid_setup.cpp), cuts the spheres from it, picks the time step from the SPH
+// criteria, advances with velocity Verlet (src/sph/fluid.hpp; with spheres the step order of
+// physics.md 2.6), and measures (sim/fluid_sample.cpp) what the analytic flows of
+// src/observables/analytic_flows.hpp predict: velocity profiles, wall shear stress, kinetic
+// energy, density fluctuation; with spheres eta_r from the wall stress, the stress by effect and
+// the gap samples. Its run loop is Run::drive (sim/run.hpp), shared with lubrication dynamics,
+// so SPH runs checkpoint, restart and stop on signals as every run does. Used by `sphlub run` /
+// `describe` and by the SPH validation cases, so the shipped example scenes are the validated
+// configurations. Outputs: sim/fluid_report.cpp.
 //
 // Coordinates: scene coordinates (walls at z = 0 and z = L_z); the solver works in a box shifted
 // by the wall thickness along z, which the accessors undo.
 #pragma once
-#include <csignal>
-#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -24,6 +27,7 @@
 #include "neighbor/verlet_list.hpp"
 #include "observables/analytic_flows.hpp"
 #include "observables/rheometry.hpp"
+#include "sim/run.hpp"
 #include "sph/fluid.hpp"
 
 namespace sphlub {
@@ -114,17 +118,20 @@ struct FluidRunResult {
   RunWarnings warnings;  // the sphere integrator's (suspensions)
 };
 
-class FluidRun {
+// Everything FluidRun's run loop accumulates, kept between calls so that a run can be
+// checkpointed and continued bit for bit.
+struct FluidRunState {
+  FluidRunResult res;  // series, profiles, gap samples, warnings so far
+  long next_profile = 1;
+  std::size_t gap_pairs_seen = 0;
+};
+
+class FluidRun final : public Run {
  public:
   explicit FluidRun(const Scene& scene);
-  ~FluidRun();
-  FluidRun(const FluidRun&) = delete;
-  FluidRun& operator=(const FluidRun&) = delete;
+  ~FluidRun() override;
 
-  const Scene& scene() const { return scene_; }
   const FluidDerived& derived() const { return d_; }
-  double time() const { return time_; }
-  long step_count() const { return step_count_; }
   const FluidState& state() const { return s_; }
   const std::vector<Vec3>& accelerations() const { return acc_; }  // at the last force pass
   // Wall seconds spent per part of the step so far: the fluid (neighbour list, density, forces,
@@ -165,24 +172,48 @@ class FluidRun {
   ChannelFlow channel() const;  // the analytic channel flow (walls only)
   TaylorGreen taylor_green() const;
 
-  // The full run of the scene: samples every output.every steps, `output.profiles` profiles;
-  // progress (rate, ETA) to `progress` if given; stops early, flagged, when *stop becomes non-zero.
-  // `on_frame` (if set) is called at step 0, every output.trajectory_every steps and at the end
-  // (a trajectory writer's hook).
-  using FrameHook = std::function<void(const FluidRun&)>;
-  FluidRunResult run(std::ostream* progress, const volatile std::sig_atomic_t* stop = nullptr,
-                     bool progress_tty = false, const FrameHook& on_frame = {});
+  // The full run of the scene (Run::drive): samples every output.every steps, `output.profiles`
+  // profiles; progress (rate, ETA) to `progress` if given; stops early, flagged, on a stop
+  // request (set_stop). The result is computed on a copy of the run state, which can still be
+  // continued.
+  FluidRunResult run(std::ostream* progress, RunObserver* observer = nullptr);
+  const FluidRunState& run_state() const { return rs_; }
 
   std::string describe_text() const;
   std::string describe_json() const;
   std::vector<std::pair<std::string, std::string>> derived_rows() const;
 
+  // Run
+  long planned_steps() const override { return d_.steps; }
+  double time_step() const override { return d_.dt; }
+  const char* mode() const override {
+    return sp_.size() > 0 ? "sph_suspension" : "sph_fluid";
+  }
+  std::string describe() const override { return describe_text(); }
+  Box trajectory_box() const override;
+  const Spheres* frame_spheres() const override { return sp_.size() > 0 ? &sp_ : nullptr; }
+  std::vector<std::int64_t> fluid_species() const override;
+  void fluid_frame(FluidFrame& out) const override;
+  std::vector<Observable> observables() const override;
+  void save(h5::File& f) const override;
+  void load(const h5::File& f) override;
+
+ protected:
+  void start() override;
+  bool advance(long k) override;
+  std::string progress_status() const override;
+  double progress_particles() const override {
+    return static_cast<double>(d_.n_fluid + d_.n_wall + d_.n_boundary);
+  }
+  const char* progress_unit() const override { return "particle"; }
+
  private:
+  // The summaries of a (possibly partial) run from the run state into res.
+  void finish_result(FluidRunResult& res) const;
   struct Solver;               // the SphFluid of the scene's kernel
   void carve(const Box& box);  // cuts the spheres from the lattice (physics.md 2.5)
   void place_boundary();       // boundary particles and bodies from the sphere state
-  void advance(double dt);     // one step (fluid alone, or the suspension order)
-  Scene scene_;
+  void advance_by(double dt);  // one step (fluid alone, or the suspension order)
   FluidDerived d_;
   FluidState s_;
   std::vector<Vec3> acc_;
@@ -201,8 +232,7 @@ class FluidRun {
   bool prescribed_ = false, prescribed_move_ = true;
   Timings timings_;
   StepStats last_stats_;
-  double time_ = 0.0;
-  long step_count_ = 0;
+  FluidRunState rs_;
 };
 
 // Writes summary.json, timeseries.csv, profiles.csv, describe.txt, scene.toml and SVG plots.

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "effects/lubrication.hpp"
 #include "observables/statistics.hpp"
+#include "sim/report.hpp"
 #include "sim/run_length.hpp"
 
 namespace sphlub {
@@ -24,7 +25,7 @@ double pair_list_cutoff(const Spheres& s, const ForceField& ff) {
 Simulation::Simulation(const Scene& scene) : Simulation(scene, build_spheres(scene)) {}
 
 Simulation::Simulation(const Scene& scene, Spheres spheres)
-    : scene_(scene),
+    : Run(scene),
       geo_(scene.geometry()),
       spheres_(std::move(spheres)),
       nl_(std::max(pair_list_cutoff(spheres_, ForceField{scene.effects, {}}), 1e-9),
@@ -104,159 +105,168 @@ StepStats Simulation::step() {
   return st;
 }
 
-RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  const long k_start = rs_.k;  // > 0 when continuing from a checkpoint
+void Simulation::start() {
   const std::size_t nc = ff_.effects.size();
-  const long every = scene_.output.every;
-  const Lubrication* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
   const double lz = geo_.box.length.z();
   // velocity profile bins of ~1 a over the channel, accumulated at the samples after the transient
   const std::size_t nbins =
       geo_.walls.enabled ? static_cast<std::size_t>(std::max(1.0, std::round(lz))) : 0;
-  if (!rs_.started) {
-    rs_.started = true;
-    for (const auto& e : ff_.effects) rs_.res.components.emplace_back(e->type());
-    rs_.p0 = total_momentum(spheres_);
-    rs_.sig_acc.assign(nc, 0.0);
-    rs_.stress_acc.assign(nc, Mat3::Zero());
-    rs_.res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
-    rs_.vx_sum.assign(nbins, 0.0);
-    rs_.res.profile.count.assign(nbins, 0);
-    rs_.res.profile.bulk_margin = scene_.output.bulk_margin;
-    if (observer) observer->on_start(*this);
-  }
-  // the accumulators live in rs_ so that a checkpoint holds them and a restart continues them
+  for (const auto& e : ff_.effects) rs_.res.components.emplace_back(e->type());
+  rs_.p0 = total_momentum(spheres_);
+  rs_.sig_acc.assign(nc, 0.0);
+  rs_.stress_acc.assign(nc, Mat3::Zero());
+  rs_.res.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+  rs_.vx_sum.assign(nbins, 0.0);
+  rs_.res.profile.count.assign(nbins, 0);
+  rs_.res.profile.bulk_margin = scene_.output.bulk_margin;
+}
+
+// The accumulators live in rs_ so that a checkpoint holds them and a restart continues them.
+bool Simulation::advance(long k) {
+  const std::size_t nc = ff_.effects.size();
+  const long every = scene_.output.every;
+  const Lubrication* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+  const double lz = geo_.box.length.z();
   RunResult& res = rs_.res;
-  Vec3& wall_impulse = rs_.wall_impulse;
-  double& wall_impulse_abs = rs_.wall_impulse_abs;
-  std::vector<double>& sig_acc = rs_.sig_acc;
-  std::vector<Mat3>& stress_acc = rs_.stress_acc;
-  double &sweeps_acc = rs_.sweeps_acc, &subs_acc = rs_.subs_acc;
-  long &acc_n = rs_.acc_n, &stress_n = rs_.stress_n;
-  std::size_t& gap_pairs_seen = rs_.gap_pairs_seen;  // lubricated pairs at the previous sample
   VelocityProfile& prof = res.profile;
-  std::vector<double>& vx_sum = rs_.vx_sum;
-  long& fits = rs_.fits;
-  auto last_print = t0;
-  bool interrupted = false;
-  for (long k = rs_.k + 1; k <= derived_.steps; ++k) {
-    const StepStats st = step();
-    res.max_sweeps_used = std::max(res.max_sweeps_used, st.sweeps);
-    res.max_substeps_used = std::max(res.max_substeps_used, st.substeps);
+  const std::size_t nbins = rs_.vx_sum.size();
+  const StepStats st = step();
+  res.max_sweeps_used = std::max(res.max_sweeps_used, st.sweeps);
+  res.max_substeps_used = std::max(res.max_substeps_used, st.substeps);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const ForceComponent& fc = ff_.components[c];
+    const Vec3 fw = fc.wall_force[0] + fc.wall_force[1];
+    rs_.wall_impulse += derived_.dt * fw;
+    rs_.wall_impulse_abs += derived_.dt * (fc.wall_force[0].norm() + fc.wall_force[1].norm());
+    if (geo_.walls.enabled) rs_.sig_acc[c] += wall_shear_stress(geo_, fc);
+  }
+  rs_.sweeps_acc += static_cast<double>(st.sweeps);
+  rs_.subs_acc += static_cast<double>(st.substeps);
+  ++rs_.acc_n;
+  if (k > derived_.transient_steps) {
+    for (std::size_t c = 0; c < nc; ++c)
+      rs_.stress_acc[c] += ff_.components[c].stress(geo_.box.volume());
+    ++rs_.stress_n;
+  }
+  const bool sampled = k % every == 0 || k == derived_.steps;
+  if (sampled) {
+    Sample s;
+    s.step = k;
+    s.time = time_;
+    s.strain = derived_.gdot * time_;
+    s.sigma.resize(nc);
     for (std::size_t c = 0; c < nc; ++c) {
-      const ForceComponent& fc = ff_.components[c];
-      const Vec3 fw = fc.wall_force[0] + fc.wall_force[1];
-      wall_impulse += derived_.dt * fw;
-      wall_impulse_abs += derived_.dt * (fc.wall_force[0].norm() + fc.wall_force[1].norm());
-      if (geo_.walls.enabled) sig_acc[c] += wall_shear_stress(geo_, fc);
+      s.sigma[c] = rs_.sig_acc[c] / static_cast<double>(rs_.acc_n);
+      s.sigma_particles += s.sigma[c];
+      rs_.sig_acc[c] = 0.0;
     }
-    sweeps_acc += static_cast<double>(st.sweeps);
-    subs_acc += static_cast<double>(st.substeps);
-    ++acc_n;
-    if (k > derived_.transient_steps) {
-      for (std::size_t c = 0; c < nc; ++c)
-        stress_acc[c] += ff_.components[c].stress(geo_.box.volume());
-      ++stress_n;
-    }
-    if (k % every == 0 || k == derived_.steps) {
-      Sample s;
-      s.step = k;
-      s.time = time_;
-      s.strain = derived_.gdot * time_;
-      s.sigma.resize(nc);
-      for (std::size_t c = 0; c < nc; ++c) {
-        s.sigma[c] = sig_acc[c] / static_cast<double>(acc_n);
-        s.sigma_particles += s.sigma[c];
-        sig_acc[c] = 0.0;
+    s.gdot_eff =
+        geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
+    s.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
+    res.min_gap = std::min(res.min_gap, s.min_gap);
+    if (lub && s.min_gap < lub->params().h_min) ++res.warnings.gap_below_floor;
+    s.sweeps = rs_.sweeps_acc / static_cast<double>(rs_.acc_n);
+    s.substeps = rs_.subs_acc / static_cast<double>(rs_.acc_n);
+    s.kinetic = kinetic_energy(spheres_);
+    rs_.sweeps_acc = rs_.subs_acc = 0.0;
+    rs_.acc_n = 0;
+    res.series.push_back(s);
+    if (nbins > 0 && k > derived_.transient_steps) {
+      for (std::size_t i = 0; i < spheres_.size(); ++i) {
+        const auto b = std::min(
+            nbins - 1, static_cast<std::size_t>(std::max(0.0, spheres_.x[i].z() / lz * nbins)));
+        rs_.vx_sum[b] += spheres_.v[i].x();
+        ++prof.count[b];
       }
-      s.gdot_eff =
-          geo_.walls.enabled ? bulk_shear_rate(geo_, spheres_, scene_.output.bulk_margin) : 0.0;
-      s.min_gap = min_surface_gap(geo_, spheres_, nl_.pairs());
-      res.min_gap = std::min(res.min_gap, s.min_gap);
-      if (lub && s.min_gap < lub->params().h_min) ++res.warnings.gap_below_floor;
-      s.sweeps = sweeps_acc / static_cast<double>(acc_n);
-      s.substeps = subs_acc / static_cast<double>(acc_n);
-      s.kinetic = kinetic_energy(spheres_);
-      sweeps_acc = subs_acc = 0.0;
-      acc_n = 0;
-      res.series.push_back(s);
-      if (nbins > 0 && k > derived_.transient_steps) {
-        for (std::size_t i = 0; i < spheres_.size(); ++i) {
-          const auto b = std::min(
-              nbins - 1, static_cast<std::size_t>(std::max(0.0, spheres_.x[i].z() / lz * nbins)));
-          vx_sum[b] += spheres_.v[i].x();
-          ++prof.count[b];
-        }
-        const LineFit fit = bulk_velocity_fit(geo_, spheres_, scene_.output.bulk_margin);
-        if (std::isfinite(fit.slope)) {
-          prof.fit_intercept += fit.intercept;
-          prof.fit_slope += fit.slope;
-          ++fits;
-        }
-      }
-      if (observer) observer->on_sample(*this, s);
-      if (lub && k > derived_.transient_steps) {
-        // spread the sample budget over the whole averaging window: the stride is set from the
-        // pair count of the previous sample and the samples still to come
-        const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
-        const long samples_left = std::max(1L, (derived_.steps - k) / every + 1);
-        const std::size_t want =
-            std::max<std::size_t>(1, (budget - std::min(budget, res.gap_samples.size())) /
-                                         static_cast<std::size_t>(samples_left));
-        const std::size_t stride = std::max<std::size_t>(1, gap_pairs_seen / want);
-        gap_pairs_seen =
-            collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub, stride,
-                                static_cast<std::size_t>(k / every), budget, res.gap_samples);
+      const LineFit fit = bulk_velocity_fit(geo_, spheres_, scene_.output.bulk_margin);
+      if (std::isfinite(fit.slope)) {
+        prof.fit_intercept += fit.intercept;
+        prof.fit_slope += fit.slope;
+        ++rs_.fits;
       }
     }
-    res.warnings.add(st, scene_.integrator.sweep_tol);
-    const auto now = clock::now();
-    // on a terminal one line updated in place twice a second, otherwise a plain line at the
-    // interval (files, CI)
-    const double interval = progress_tty_ ? 0.5 : scene_.output.progress_interval;
-    if (progress && (std::chrono::duration<double>(now - last_print).count() > interval ||
-                     k == derived_.steps)) {
-      last_print = now;
-      const double el = std::chrono::duration<double>(now - t0).count();
-      const double rate = static_cast<double>(k - k_start) / el;
-      const Sample* last = res.series.empty() ? nullptr : &res.series.back();
-      const std::string line = fmt::format(
-          "  step {:>8}/{} strain {:.3f}  {:.0f} steps/s ({:.3g} sphere-steps/s)  ETA {:.0f} s  "
-          "eta_r(now) {:.3f}  min gap {:.2e}",
-          k, derived_.steps, derived_.gdot * time_, rate, rate * static_cast<double>(derived_.n),
-          static_cast<double>(derived_.steps - k) / rate,
-          last && last->gdot_eff > 0
-              ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
-              : std::nan(""),
-          last ? last->min_gap : std::nan(""));
-      if (progress_tty_) {
-        *progress << "\r" << line << "\x1b[K" << (k == derived_.steps ? "\n" : "");
-      } else {
-        *progress << line << "\n";
-      }
-      progress->flush();
-    }
-    rs_.k = k;
-    if (observer) observer->on_step(*this, k);  // the run state is complete for step k here
-    if (k < derived_.steps && ((stop_flag_ && *stop_flag_) || (stop_at_ > 0 && k >= stop_at_))) {
-      interrupted = true;
-      if (progress && progress_tty_) *progress << "\n";
-      break;
+    if (lub && k > derived_.transient_steps) {
+      // spread the sample budget over the whole averaging window: the stride is set from the
+      // pair count of the previous sample and the samples still to come
+      const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
+      const long samples_left = std::max(1L, (derived_.steps - k) / every + 1);
+      const std::size_t want =
+          std::max<std::size_t>(1, (budget - std::min(budget, res.gap_samples.size())) /
+                                       static_cast<std::size_t>(samples_left));
+      const std::size_t stride = std::max<std::size_t>(1, rs_.gap_pairs_seen / want);
+      rs_.gap_pairs_seen =
+          collect_gap_samples(geo_, spheres_, nl_.pairs(), *lub, stride,
+                              static_cast<std::size_t>(k / every), budget, res.gap_samples);
     }
   }
+  res.warnings.add(st, scene_.integrator.sweep_tol);
+  return sampled;
+}
+
+std::string Simulation::progress_status() const {
+  const Sample* last = last_sample();
+  return fmt::format(
+      "strain {:.3f}  eta_r(now) {:.3f}  min gap {:.2e}", derived_.gdot * time_,
+      last && last->gdot_eff > 0
+          ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
+          : std::nan(""),
+      last ? last->min_gap : std::nan(""));
+}
+
+RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool interrupted = drive(progress, observer);
   // the results below are computed on a copy, so that the run state can still be continued
-  RunResult out = res;
+  RunResult out = rs_.res;
   out.interrupted = interrupted;
-  out.steps_done = rs_.k;
-  if (observer) observer->on_end(*this);
-  finish_result(out, t0);
+  out.steps_done = loop_steps();
+  finish_result(out,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return out;
 }
 
-void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_point t0) const {
-  using clock = std::chrono::steady_clock;
+std::vector<Observable> Simulation::observables() const {
+  std::vector<Observable> out;
+  const Sample* s = last_sample();
+  if (!s) return out;
+  const double eta0 = scene_.solvent.eta0;
+  const double vol = geo_.box.volume();
+  auto scalar = [&](const std::string& name, double v, const std::string& unit) {
+    out.push_back({name, {v}, {}, unit});
+  };
+  scalar("strain", s->strain, "1");
+  scalar("sigma_xz_particles", s->sigma_particles, "F0/a^2");
+  scalar("gdot_eff", s->gdot_eff, "F0/(eta0 a^2)");
+  scalar("eta_r", s->gdot_eff != 0.0 ? 1.0 + s->sigma_particles / (eta0 * s->gdot_eff) : 0.0,
+         "1");
+  scalar("min_gap", s->min_gap, "a");
+  scalar("sweeps_per_step", s->sweeps, "1");
+  scalar("substeps_per_step", s->substeps, "1");
+  scalar("kinetic_energy", s->kinetic, "F0 a");
+  const auto& comps = ff_.components;
+  Vec3 fw0 = Vec3::Zero(), fw1 = Vec3::Zero();
+  for (std::size_t c = 0; c < comps.size() && c < s->sigma.size(); ++c) {
+    scalar("sigma_xz_" + comps[c].name, s->sigma[c], "F0/a^2");
+    const Mat3 st = comps[c].stress(vol);
+    std::vector<double> flat;
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) flat.push_back(st(r, q));
+    out.push_back({"stress_" + comps[c].name, flat, {3, 3}, "F0/a^2"});
+    fw0 += comps[c].wall_force[0];
+    fw1 += comps[c].wall_force[1];
+  }
+  if (geo_.walls.enabled) {
+    out.push_back({"wall_force_bottom", {fw0.x(), fw0.y(), fw0.z()}, {3}, "F0"});
+    out.push_back({"wall_force_top", {fw1.x(), fw1.y(), fw1.z()}, {3}, "F0"});
+  }
+  return out;
+}
+
+std::string Simulation::describe() const {
+  return describe_text(*this);
+}
+
+void Simulation::finish_result(RunResult& res, double wall_seconds) const {
   const std::size_t nc = ff_.effects.size();
   const double lz = geo_.box.length.z();
   VelocityProfile& prof = res.profile;
@@ -276,7 +286,7 @@ void Simulation::finish_result(RunResult& res, std::chrono::steady_clock::time_p
     prof.fit_slope /= static_cast<double>(fits);
   }
   res.steps = derived_.steps;
-  res.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  res.wall_seconds = wall_seconds;
   const Vec3 dp = total_momentum(spheres_) - p0 + wall_impulse;
   res.momentum_residual =
       dp.norm() / std::max(wall_impulse_abs + total_momentum(spheres_).norm() + p0.norm(), 1e-300);

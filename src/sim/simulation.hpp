@@ -1,9 +1,6 @@
 // A Simulation owns the pieces of one run (geometry, spheres, effects, neighbour list,
 // integrator) and passes each call what it needs.
 #pragma once
-#include <chrono>
-#include <csignal>
-#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -12,6 +9,7 @@
 #include "io/scene.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "observables/rheometry.hpp"
+#include "sim/run.hpp"
 
 namespace sphlub {
 
@@ -76,8 +74,6 @@ struct RunResult {
 // Everything Simulation::run accumulates, kept between calls so that a run can be checkpointed
 // and continued (sim/checkpoint.hpp) with bitwise the same result as an uninterrupted one.
 struct RunState {
-  bool started = false;
-  long k = 0;  // steps done
   Vec3 p0 = Vec3::Zero(), wall_impulse = Vec3::Zero();
   double wall_impulse_abs = 0.0;
   std::vector<double> sig_acc;
@@ -90,32 +86,11 @@ struct RunState {
   RunResult res;  // series, gap samples, extremes, warnings, profile sums so far
 };
 
-class Simulation;
-
-// Called by Simulation::run (e.g. to write a trajectory while the run goes on).
-class RunObserver {
- public:
-  virtual ~RunObserver() = default;
-  virtual void on_start(const Simulation& sim) { (void)sim; }
-  // After each step k (1-based), its sample and bookkeeping done (a checkpoint may be taken).
-  virtual void on_step(const Simulation& sim, long k) {
-    (void)sim;
-    (void)k;
-  }
-  // After each sample (every output.every steps and the last step).
-  virtual void on_sample(const Simulation& sim, const Sample& s) {
-    (void)sim;
-    (void)s;
-  }
-  virtual void on_end(const Simulation& sim) { (void)sim; }
-};
-
-class Simulation {
+class Simulation final : public Run {
  public:
   explicit Simulation(const Scene& scene);
   Simulation(const Scene& scene, Spheres spheres);
 
-  const Scene& scene() const { return scene_; }
   const Derived& derived() const { return derived_; }
   const Geometry& geometry() const { return geo_; }
   Spheres& spheres() { return spheres_; }
@@ -123,50 +98,50 @@ class Simulation {
   ForceField& force_field() { return ff_; }
   const ForceField& force_field() const { return ff_; }
   const VerletList& neighbor_list() const { return nl_; }
-  double time() const { return time_; }
 
   // Evaluates every effect on the current state (no stepping).
   void evaluate();
   // One step; returns its statistics.
   StepStats step();
-  // Runs the scene's length with sampling; progress lines go to `progress` if not null.
+  // Runs the scene's length with sampling (Run::drive); progress lines go to `progress` if not
+  // null. The result is computed on a copy of the run state, which can still be continued.
   RunResult run(std::ostream* progress, RunObserver* observer = nullptr);
-  long step_count() const { return step_count_; }
-  // Stops run() after the step where *flag becomes non-zero (a signal handler's flag) or after
-  // step `at_step` (> 0), leaving the run state ready to checkpoint and continue.
-  void set_stop(const volatile std::sig_atomic_t* flag, long at_step) {
-    stop_flag_ = flag;
-    stop_at_ = at_step;
-  }
   RunState& run_state() { return rs_; }
   const RunState& run_state() const { return rs_; }
   Integrator& integrator() { return integrator_; }
   const Integrator& integrator() const { return integrator_; }
-  // Restores the clock of a checkpointed run.
-  void set_clock(long steps, double time) {
-    step_count_ = steps;
-    time_ = time;
-  }
-  // Progress to a terminal: one line updated in place (else plain lines at an interval).
-  void set_progress_tty(bool tty) { progress_tty_ = tty; }
+  // The last sample taken by the run loop.
+  const Sample* last_sample() const { return rs_.res.series.empty() ? nullptr : &rs_.res.series.back(); }
+
+  // Run
+  long planned_steps() const override { return derived_.steps; }
+  double time_step() const override { return derived_.dt; }
+  const char* mode() const override { return "lubrication_dynamics"; }
+  std::string describe() const override;
+  Box trajectory_box() const override { return geo_.box; }
+  const Spheres* frame_spheres() const override { return &spheres_; }
+  std::vector<Observable> observables() const override;
+  void save(h5::File& f) const override;
+  void load(const h5::File& f) override;
+
+ protected:
+  void start() override;
+  bool advance(long k) override;
+  std::string progress_status() const override;
+  double progress_particles() const override { return static_cast<double>(derived_.n); }
+  const char* progress_unit() const override { return "sphere"; }
 
  private:
   void init();
-  Scene scene_;
   Geometry geo_;
   Spheres spheres_;
   ForceField ff_;
   VerletList nl_;
   Integrator integrator_;
   Derived derived_;
-  double time_ = 0.0;
-  long step_count_ = 0;
-  bool progress_tty_ = false;
   RunState rs_;
-  const volatile std::sig_atomic_t* stop_flag_ = nullptr;
-  long stop_at_ = 0;
   // Averages, errors and the profile of a (possibly partial) run from rs_ into res.
-  void finish_result(RunResult& res, std::chrono::steady_clock::time_point t0) const;
+  void finish_result(RunResult& res, double wall_seconds) const;
 };
 
 }  // namespace sphlub

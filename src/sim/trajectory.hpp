@@ -1,72 +1,58 @@
-// Writes a run's trajectory while it goes: `trajectory.h5` (H5MD, io/h5md.hpp) with a sphere
-// frame at the start, every output.trajectory_every steps and at the end, the observables at
-// every sample, and `trajectory.xdmf` (ParaView) rewritten after each frame. The file is flushed
-// after every frame and at least every few seconds of samples, so a killed run loses at most
-// what came after the last flush.
+// Observers of a run (sim/run.hpp) that write files while it goes.
+//
+// TrajectoryWriter: `trajectory.h5` (H5MD, io/h5md.hpp) with a frame of the run's particles at
+// the start, every output.trajectory_every steps and at the end (the spheres of a lubrication
+// run, the SPH particles of a fluid run, both groups for an SPH suspension), the mode's
+// observables at every sample, and `trajectory.xdmf` (ParaView) rewritten after each frame. The
+// file is flushed after every frame and at least every few seconds of samples, so a killed run
+// loses at most what came after the last flush. A run continued from a checkpoint appends to the
+// same file: what the stopped run wrote after its checkpoint is dropped first, so no frame or
+// sample appears twice and the steps keep increasing.
+//
+// CheckpointWriter: `checkpoint.h5` every `every` steps (replaced atomically).
 #pragma once
 #include <chrono>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "io/h5md.hpp"
-#include "sim/simulation.hpp"
+#include "sim/run.hpp"
 
 namespace sphlub {
 
 class TrajectoryWriter final : public RunObserver {
  public:
-  // Output files `stem`.h5 and `stem`.xdmf go into `dir` (created by the caller).
-  TrajectoryWriter(const std::string& dir, const Simulation& sim,
-                   const std::string& stem = "trajectory");
-  void on_start(const Simulation& sim) override;
-  void on_step(const Simulation& sim, long k) override;
-  void on_sample(const Simulation& sim, const Sample& s) override;
-  void on_end(const Simulation& sim) override;
+  // Output files trajectory.h5 and trajectory.xdmf go into `dir` (created by the caller). A run
+  // that continues a checkpoint (run.loop_started()) reopens an existing trajectory.h5 there and
+  // continues it; without one it starts a new file.
+  TrajectoryWriter(const std::string& dir, const Run& run);
+  void on_start(const Run& run) override;
+  void on_step(const Run& run, long k) override;
+  void on_sample(const Run& run) override;
+  void on_end(const Run& run) override;
   const std::string& h5_path() const { return h5_; }
+  // Whether the file was continued from an earlier run (restart) rather than created.
+  bool continued() const { return continued_; }
 
  private:
-  void frame(const Simulation& sim);
+  void frame(const Run& run);
   std::string h5_, xdmf_;
-  std::unique_ptr<H5mdWriter> w_;
+  std::unique_ptr<H5mdTrajectory> w_;
   long every_;
   long last_frame_step_ = -1;
+  bool continued_ = false;
   std::chrono::steady_clock::time_point last_flush_;
 };
 
-// Writes `dir`/checkpoint.h5 every `every` steps (replacing it atomically).
 class CheckpointWriter final : public RunObserver {
  public:
   CheckpointWriter(const std::string& dir, long every);
-  void on_step(const Simulation& sim, long k) override;
+  void on_step(const Run& run, long k) override;
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   long every_;
-};
-
-// Forwards every call to several observers in order.
-class ObserverList final : public RunObserver {
- public:
-  void add(RunObserver* o) {
-    if (o) list_.push_back(o);
-  }
-  void on_start(const Simulation& sim) override {
-    for (auto* o : list_) o->on_start(sim);
-  }
-  void on_step(const Simulation& sim, long k) override {
-    for (auto* o : list_) o->on_step(sim, k);
-  }
-  void on_sample(const Simulation& sim, const Sample& s) override {
-    for (auto* o : list_) o->on_sample(sim, s);
-  }
-  void on_end(const Simulation& sim) override {
-    for (auto* o : list_) o->on_end(sim);
-  }
-
- private:
-  std::vector<RunObserver*> list_;
 };
 
 }  // namespace sphlub

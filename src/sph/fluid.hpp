@@ -170,6 +170,16 @@ class SphFluid {
   const Kernel& kernel() const { return k_; }
   const FluidParams& params() const { return p_; }
 
+  // The positions of the neighbour list's last build, and the rebuild of that same list from
+  // them (a restarted run continues with the list the checkpointed run had, so its pair sums
+  // come in the same order).
+  std::vector<Vec3> neighbor_build_positions() const { return nb_.build_positions(); }
+  void restore_neighbors(const std::vector<Vec3>& build_positions) {
+    prepare(build_positions.size());
+    nb_.update(box_, build_positions, pk_[0].y, 8, true);
+    split_ready_ = false;
+  }
+
   // Accelerations dv/dt of every particle at the state's positions and velocities (fills d, p).
   void accelerations(FluidState& s, std::vector<Vec3>& acc) {
     const bool walls = densities(s);

@@ -1,0 +1,267 @@
+// FluidRun's set-up: derived quantities, the lattice and its wall layers, the sphere carving,
+// the solver's parameters and the time step (physics.md 2.6).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "boundary/sphere_lattice.hpp"
+#include "core/constants.hpp"
+#include "core/error.hpp"
+#include "io/sphere_files.hpp"
+#include "sim/fluid_run.hpp"
+#include "sim/fluid_solver.hpp"
+#include "sim/run_length.hpp"
+
+namespace sphlub {
+
+FluidRun::~FluidRun() = default;
+
+FluidRun::FluidRun(const Scene& scene) : Run(scene) {
+  const std::string& file = scene_.name;
+  const FluidSceneParams& f = scene_.fluid;
+  if (!f.enabled) throw InputError(file, "fluid.enabled", "not a fluid scene");
+  const Geometry geo = scene_.geometry();
+  const bool walls = geo.walls.enabled;
+  FluidDerived& d = d_;
+  d.dx = f.dx;
+  d.support = f.rc_over_dx * f.dx;
+  d.h = d.support / (f.kernel == "quintic" ? QuinticSpline::kSupportInH : WendlandC2::kSupportInH);
+  d.eta = scene_.solvent.eta0;
+  d.wall_speed = walls ? geo.walls.speed : 0.0;
+  d.gdot = walls ? geo.nominal_shear_rate() : 0.0;
+  // Re_p = rho gdot a^2 / eta0 with a = 1 (the length unit)
+  d.rho = f.reynolds > 0.0 ? f.reynolds * d.eta / d.gdot : f.density;
+  d.nu = d.eta / d.rho;
+  d.wall_layers = walls ? static_cast<long>(std::ceil(d.support / f.dx - 1e-9)) : 0;
+  const Vec3 L = scene_.box.length;
+  const double skin = f.skin_over_dx * f.dx;
+  for (int k = 0; k < 2 + (walls ? 0 : 1); ++k) {
+    if (L[k] < 2.0 * (d.support + skin) * (1.0 - 1e-12)) {
+      throw InputError(file, "box.length",
+                       fmt::format("periodic length L_{} = {:.6g} a is below 2 (r_c + skin) = "
+                                   "{:.6g} a (r_c = fluid.rc_over_dx * fluid.dx): enlarge it",
+                                   "xyz"[k], L[k], 2.0 * (d.support + skin)));
+    }
+  }
+  const bool body_x_only = f.body_force.y() == 0.0 && f.body_force.z() == 0.0;
+  if (walls && body_x_only) {
+    d.flow = FluidFlow::kChannel;
+    d.flow_name = d.wall_speed != 0.0 && f.body_force.x() != 0.0
+                      ? "Couette + Poiseuille start-up from rest (series solution)"
+                  : d.wall_speed != 0.0 ? "plane Couette start-up from rest (series solution)"
+                                        : "plane Poiseuille start-up from rest (series solution)";
+  } else if (!walls && f.initial == "taylor_green" && f.body_force.isZero()) {
+    d.flow = FluidFlow::kTaylorGreen;
+    d.flow_name = "decaying Taylor-Green vortex (Taylor & Green 1937)";
+  } else {
+    d.flow = FluidFlow::kNone;
+    d.flow_name = "no analytic reference for this set-up";
+  }
+  const bool with_spheres = scene_.spheres.source != "none";
+  if (with_spheres) {
+    sp_ = build_spheres(scene_);
+    // neutrally buoyant rigid bodies (physics.md 2.5): M = rho (4/3) pi a^3, I = (2/5) M a^2
+    for (std::size_t k = 0; k < sp_.size(); ++k) {
+      const double a = sp_.radius[k];
+      sp_.mass[k] = d.rho * 4.0 / 3.0 * kPi * a * a * a;
+      sp_.inertia[k] = 0.4 * sp_.mass[k] * a * a;
+    }
+    d.n_spheres = static_cast<long>(sp_.size());
+    d.flow = FluidFlow::kNone;
+    d.flow_name = "suspension (spheres in the SPH fluid): no analytic reference";
+  }
+  // reference speed for the sound speed and the background pressure
+  d.u_ref = std::abs(d.wall_speed);
+  if (f.initial == "taylor_green" || f.initial == "uniform")
+    d.u_ref = std::max(d.u_ref, f.initial_speed);
+  if (walls) d.u_ref = std::max(d.u_ref, std::abs(f.body_force.x()) * L.z() * L.z() / (8.0 * d.nu));
+  if (!walls && !f.body_force.isZero() && scene_.run.time > 0.0)
+    d.u_ref = std::max(d.u_ref, f.body_force.norm() * scene_.run.time);
+  if (with_spheres && !f.body_force.isZero())  // a body force past spheres: the speed of an
+    d.u_ref = std::max(d.u_ref, f.body_force.norm() * d.rho * L.prod() /      // isolated sphere's
+                                    (6.0 * kPi * d.eta * sp_.max_radius()));  // Stokes flow
+  if (f.sound_speed > 0.0) {
+    d.c = f.sound_speed;
+  } else {
+    if (d.u_ref == 0.0)
+      throw InputError(file, "fluid.sound_speed",
+                       "no reference speed to set the sound speed from fluid.mach (walls at rest, "
+                       "no body force, fluid at rest): give fluid.sound_speed > 0");
+    d.c = d.u_ref / f.mach;
+  }
+  if (with_spheres && f.sound_speed == 0.0) {
+    const double a = sp_.max_radius();
+    // weakly compressible at low Reynolds number (Morris, Fox & Zhu 1997, eq. 8): density
+    // fluctuations delta = mach^2 need c^2 >= max(U^2, nu U / a, |g| a) / delta, with the sphere
+    // radius as the length of the flow's gradients
+    const double delta = f.mach * f.mach;
+    d.c = std::max({d.u_ref / f.mach, std::sqrt(d.nu * d.u_ref / (a * delta)),
+                    std::sqrt(f.body_force.norm() * a / delta)});
+  }
+  if (d.u_ref == 0.0) d.u_ref = d.c * 0.1;  // only scales the background pressure then
+  d.mach = d.u_ref / d.c;
+  d.reynolds = d.u_ref * (walls ? L.z() : L.x()) / d.nu;
+
+  // particles: the fluid lattice, then the wall layers (solver z = scene z + offset)
+  z_offset_ = d.wall_layers * f.dx;
+  const long nx = std::lround(L.x() / f.dx), ny = std::lround(L.y() / f.dx),
+             nz = std::lround(L.z() / f.dx);
+  Box box;
+  box.length = Vec3(L.x(), L.y(), L.z() + 2.0 * z_offset_);
+  box.periodic = {true, true, !walls};
+  const TaylorGreen tg{L.x(), f.initial_speed, d.nu};
+  for (long i = 0; i < nx; ++i)
+    for (long j = 0; j < ny; ++j)
+      for (long l = -d.wall_layers; l < nz + d.wall_layers; ++l) {
+        const Vec3 x((i + 0.5) * f.dx, (j + 0.5) * f.dx, (l + 0.5) * f.dx);
+        const int side = l < 0 ? 0 : (l >= nz ? 1 : -1);
+        Vec3 v = Vec3::Zero();
+        if (side >= 0) v.x() = side == 0 ? -d.wall_speed : d.wall_speed;
+        if (f.initial == "affine" && side < 0) v.x() = d.gdot * (x.z() - 0.5 * L.z());
+        if (f.initial == "uniform" && side < 0) v.x() = f.initial_speed;
+        if (f.initial == "taylor_green") {
+          const double k = tg.k();
+          v = f.initial_speed * Vec3(std::sin(k * x.x()) * std::cos(k * x.y()),
+                                     -std::cos(k * x.x()) * std::sin(k * x.y()), 0.0);
+        }
+        s_.x.push_back(Vec3(x.x(), x.y(), x.z() + z_offset_));
+        s_.v.push_back(v);
+        if (walls) s_.wall.push_back(side);
+      }
+
+  FluidParams fp;
+  d.mass = d.rho * f.dx * f.dx * f.dx;
+  fp.mass = d.mass;
+  fp.eta = d.eta;
+  fp.zeta = f.bulk_viscosity;
+  fp.body_force = f.body_force;
+  fp.skin_over_dx = f.skin_over_dx;
+  fp.walls = walls;
+  fp.wall_z[0] = z_offset_;
+  fp.wall_z[1] = z_offset_ + L.z();
+  fp.wall_speed = d.wall_speed;
+  fp.beta_max = f.wall_beta_max;
+  fp.viscous = f.viscous == "morris" ? ViscousForm::kMorris : ViscousForm::kEspanolRevenga;
+  d.p_background = f.background_pressure * d.rho * d.u_ref * d.u_ref;
+  fp.eos.p_background = d.p_background;
+  if (f.eos == "tait") {
+    fp.eos.kind = EquationOfState::Kind::kTait;
+    fp.eos.gamma = f.tait_gamma;
+    fp.eos.p0 = d.rho * d.c * d.c / f.tait_gamma;  // sound speed c at rho_ref
+  } else {
+    fp.eos.c = d.c;
+  }
+  // the lattice's own number density (an interior fluid particle) is the reference, so the
+  // fluid starts at p = p_b: one particle's kernel sum over the lattice (no pair list, which at
+  // production sizes would cost more memory than the run)
+  {
+    const Vec3& xp = s_.x[static_cast<std::size_t>(d.wall_layers + nz / 2)];  // column 0
+    auto density_at = [&](const auto& k) {
+      double nd = 0.0;
+      for (const Vec3& xj : s_.x) {
+        const double r = box.min_image(xp - xj).norm();
+        if (r < k.support()) nd += k.w(r);
+      }
+      return nd;
+    };
+    d.rho_ref = fp.mass * (f.kernel == "quintic" ? density_at(QuinticSpline(d.h))
+                                                 : density_at(WendlandC2(d.h)));
+  }
+  fp.eos.rho_ref = d.rho_ref;
+  fp.sphere_beta_max = f.sphere_beta_max;
+  fp.sphere_dfs_floor = f.sphere_floor_over_dx * f.dx;
+  fp.rigid_pairs = f.sphere_sph_pairs;
+  fp.sphere_rigid_extrapolation = f.sphere_extrapolation == "rigid";
+  if (with_spheres) carve(box);  // after the reference density: on the full lattice
+  for (std::size_t i = 0; i < s_.x.size(); ++i)
+    (s_.is_sphere(i) ? d.n_boundary : s_.is_wall(i) ? d.n_wall : d.n_fluid) += 1;
+  if (f.kernel == "quintic")
+    solver_ =
+        std::make_unique<Solver>(std::in_place_index<0>, fp,
+                                 QuinticSpline(d.support / QuinticSpline::kSupportInH), box, f.dx);
+  else
+    solver_ = std::make_unique<Solver>(std::in_place_index<1>, fp,
+                                       WendlandC2(d.support / WendlandC2::kSupportInH), box, f.dx);
+  box_ = box;
+  if (with_spheres) {
+    geo_ = geo;
+    coupling_ = std::make_shared<SphCoupling>();
+    ff_.effects = scene_.effects;
+    ff_.effects.push_back(coupling_);
+    integ_ = std::make_unique<Integrator>(scene_.integrator);
+    snl_ = std::make_unique<VerletList>(
+        std::max(2.0 * sp_.max_radius() + ff_.max_gap_cutoff(), 1e-9), scene_.neighbor.skin);
+    snl_->update(geo_.box, sp_.x, true);
+    Integrator::evaluate_all(geo_, sp_, ff_, snl_->pairs());
+    prescribed_ = scene_.spheres.motion == "prescribed";
+    place_boundary();
+  }
+  solver_->visit([&](auto& sph) { sph.accelerations(s_, acc_); });
+
+  // time step (physics.md 2.6; Morris, Fox & Zhu 1997)
+  const DtCriteria crit =
+      solver_->visit([&](auto& sph) { return sph.dt_criteria(d.c, d.rho, acc_); });
+  d.dt_sound = crit.sound;
+  d.dt_viscous = crit.viscous;
+  d.dt_force = crit.force;
+  const double dt_max = scene_.integrator.dt > 0.0 ? scene_.integrator.dt : crit.min();
+  const RunParams& r = scene_.run;
+  if (r.steps > 0) {
+    d.steps = r.steps;
+    d.dt = dt_max;
+    d.run_time = d.steps * d.dt;
+  } else {
+    d.run_time = r.time > 0.0 ? r.time : r.strain / d.gdot;
+    d.steps = std::max(1L, checked_step_count(d.run_time / dt_max, scene_.name,
+                                              r.time > 0.0 ? "run.time" : "run.strain",
+                                              r.time > 0.0 ? "run.time / dt" : "run.strain / dt"));
+    d.dt = d.run_time / d.steps;  // whole steps ending exactly at the run time
+  }
+  if (with_spheres && d.gdot > 0.0 && scene_.run.transient_strain >= d.gdot * d.run_time) {
+    throw InputError(scene_.name, "run.transient_strain",
+                     fmt::format("the transient (strain {:g}) is not shorter than the run (strain "
+                                 "{:g}): no sample would be averaged; lower run.transient_strain "
+                                 "or lengthen the run",
+                                 scene_.run.transient_strain, d.gdot * d.run_time));
+  }
+}
+
+Vec3 FluidRun::position(std::size_t i) const {
+  return Vec3(s_.x[i].x(), s_.x[i].y(), s_.x[i].z() - z_offset_);
+}
+
+void FluidRun::carve(const Box& box) {
+  const FluidSceneParams& f = scene_.fluid;
+  Spheres shifted = sp_;
+  for (Vec3& x : shifted.x) x.z() += z_offset_;
+  const double shell = f.sphere_shell > 0.0 ? f.sphere_shell : d_.support;
+  const SphereCarving c = carve_spheres(box, s_.x, shifted, shell, f.sphere_fluid_gap);
+  FluidState t;
+  for (std::size_t p = 0; p < s_.x.size(); ++p) {
+    const int o = c.owner[p];
+    if (o == SphereCarving::kRemoved) continue;
+    if (o >= 0) {
+      boundary_.push_back(t.x.size());
+      // the body frame: the lab offset rotated back by the sphere's orientation at start
+      const std::array<double, 4>& q = sp_.orientation[o];
+      const Eigen::Quaterniond qe(q[0], q[1], q[2], q[3]);
+      offset_.push_back(qe.conjugate() * c.offset[p]);
+    } else {
+      offset_.push_back(Vec3::Zero());
+    }
+    t.x.push_back(s_.x[p]);
+    t.v.push_back(s_.v[p]);
+    if (!s_.wall.empty()) t.wall.push_back(o >= 0 ? -1 : s_.wall[p]);
+    t.sphere.push_back(o >= 0 ? o : -1);
+  }
+  // offsets only for the boundary particles, in boundary_ order
+  std::vector<Vec3> off;
+  for (std::size_t i : boundary_) off.push_back(offset_[i]);
+  offset_ = std::move(off);
+  t.bodies.resize(sp_.size());
+  s_ = std::move(t);
+}
+
+
+}  // namespace sphlub
