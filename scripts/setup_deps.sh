@@ -3,7 +3,7 @@
 # As root it runs apt-get; otherwise it prints the exact command and stops.
 set -euo pipefail
 PKGS=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libgtest-dev libgmock-dev
-      googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev
+      googletest libbenchmark-dev libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
       # reference codes for the cross-checks (tests/test_crosscheck*.cpp, reference/drivers/)
       lammps liblammps-dev libopenmm-dev libopenmm-plugins
       # clients of the run outputs (tests/clients/, `sphlub plot`): h5py, MDAnalysis, ParaView

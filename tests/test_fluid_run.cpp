@@ -233,7 +233,14 @@ TEST(FluidCli, RunsTheShippedScenes) {
   }
   EXPECT_EQ(run("forces sph_couette", out), 2);
   EXPECT_NE(out.find("fluid"), std::string::npos) << out;
-  EXPECT_EQ(run("run sph_couette --checkpoint-every 10 --out " + dir + "/x", out), 2);
+  // SPH runs checkpoint and restart like lubrication dynamics (tests/test_checkpoint.cpp for the
+  // bitwise continuation)
+  EXPECT_EQ(run("run sph_couette --checkpoint-every 10 --stop-after 20 --out " + dir + "/c", out),
+            0)
+      << out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/c/checkpoint.h5"));
+  EXPECT_EQ(run("run --restart " + dir + "/c/checkpoint.h5 --out " + dir + "/c", out), 0) << out;
+  EXPECT_NE(out.find("continued from step 20"), std::string::npos) << out;
   EXPECT_EQ(run("run sph_couette --set fluid.dx=0.3 --out " + dir + "/x", out), 2);
   EXPECT_NE(out.find("box.length"), std::string::npos) << out;
   std::filesystem::remove_all(dir);
@@ -280,7 +287,9 @@ TEST(FluidSuspension, ShortShearRunStaysRigidAndFinite) {
   EXPECT_GT(moved, 0.0);
   for (const FluidSample& q : res.series) {
     EXPECT_TRUE(std::isfinite(q.sigma[0]) && std::isfinite(q.sigma[1]));
-    if (q.step > 0) EXPECT_TRUE(std::isfinite(q.eta_r)) << q.step;
+    if (q.step > 0) {
+      EXPECT_TRUE(std::isfinite(q.eta_r)) << q.step;
+    }
     EXPECT_GT(q.min_gap, 0.0);
   }
   EXPECT_TRUE(std::isfinite(res.eta_r));
