@@ -37,6 +37,7 @@ if(SPHLUB_FUZZ)
 endif()
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # summary.json and the other JSON outputs
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP)
 # Reference codes for the cross-checks (optional; scripts/setup_deps.sh installs them). LAMMPS
@@ -99,7 +100,7 @@ if(SPHLUB_FUZZ)
 endif()
 target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
-  PRIVATE HDF5::HDF5 sphlub_warnings sphlub_sanitizers)
+  PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json sphlub_warnings sphlub_sanitizers)
 target_compile_definitions(sphlub_core PUBLIC SPHLUB_VERSION="${PROJECT_VERSION}")
 # OpenMP (the SPH fluid's pair passes, src/sph/fluid.hpp): PUBLIC, since the fluid is a header
 # template compiled into its users; without OpenMP the pragmas are ignored and it runs serially.
@@ -132,7 +133,7 @@ file(GLOB SPHLUB_VALIDATION_SOURCES CONFIGURE_DEPENDS validation/*.cpp)
 add_library(sphlub_validation STATIC ${SPHLUB_VALIDATION_SOURCES})
 target_include_directories(sphlub_validation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sphlub_validation PUBLIC sphlub::core sphlub_reference
-  PRIVATE sphlub_warnings sphlub_sanitizers)
+  PRIVATE nlohmann_json::nlohmann_json sphlub_warnings sphlub_sanitizers)
 
 # The command-line app.
 file(GLOB SPHLUB_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

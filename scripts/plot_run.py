@@ -5,9 +5,10 @@ Usage:
     /usr/bin/python3 scripts/plot_run.py RUN_DIR [--out DIR]
 
 Inputs (read from RUN_DIR):
-    summary.json           required: eta_r, eta_r_err, gdot_eff, gdot_nominal, gdot_star, phi, N,
-                           sphlub_version and the resolved scene (`scene`: either the scene TOML
-                           text or the structured object sphlub writes, with `scene_toml` inside).
+    summary.json           required: schema 2 (README "summary.json": mode, particles, rheology
+                           with eta_r, eta_r_err, gdot_eff, gdot_nominal, gdot_star, phi, and
+                           describe with the resolved scene); the earlier layouts (lubrication
+                           dynamics flat, SPH {describe, results}) are still read.
     timeseries.csv         required: a `# ... scene NAME; ...` comment, then the header
                            step,strain,time,gdot_eff,sigma_particles,eta_r_inst,sigma_<effect>...,
                            min_gap,sweeps,substeps,kinetic
@@ -24,7 +25,7 @@ Outputs (written to DIR, default RUN_DIR; each path is printed):
     gap_shear_rates.png    distribution of log10(gdot_loc/gdot) and gdot_loc/gdot against the
                            surface gap s (cf. Fig. 2 of Vazquez-Quesada, Tanner & Ellero,
                            PRL 116, 2016)
-An SPH suspension folder (summary.json with `describe` and `results`; timeseries.csv with
+An SPH suspension folder (summary.json mode "sph_suspension"; timeseries.csv with
 step,time,...,sigma_bottom,sigma_top,...,strain,sigma_effects_bottom,sigma_effects_top,gdot_eff,
 eta_r,min_gap) gives timeseries.png (wall stress of the fluid and the effects, eta_r with the
 run mean +- error, gdot_eff over nominal, smallest gap, density deviation), profiles.png (the
@@ -222,10 +223,13 @@ class Run:
             if not os.path.isfile(os.path.join(run_dir, name)):
                 raise InputError(f"{os.path.join(run_dir, name)}: missing (not a sphlub run folder?)")
         self.summary = read_summary(os.path.join(run_dir, "summary.json"))
-        # an SPH suspension run: summary.json = {describe, results}
-        self.sph = isinstance(self.summary.get("describe"), dict) and isinstance(
-            self.summary.get("results"), dict)
-        if self.sph:
+        self.sph = False
+        if str(self.summary.get("schema", "")).startswith("sphlub-summary/"):
+            self._flatten_schema()
+        # summary.json of sphlub before schema 2: SPH = {describe, results}, LD flat
+        elif isinstance(self.summary.get("describe"), dict) and isinstance(
+                self.summary.get("results"), dict):
+            self.sph = True
             d = self.summary["describe"]
             flat = dict(self.summary["results"])
             derived = d.get("derived", {}) if isinstance(d.get("derived"), dict) else {}
@@ -254,6 +258,22 @@ class Run:
         self.gaps = self._optional("gap_samples.csv", GAP_COLUMNS)
         self.scene_name = (scene_name_from_comments(self.timeseries.comments)
                            or self.scene.name or "?")
+
+    def _flatten_schema(self):
+        """summary.json schema 2 (one layout for every mode) into the flat keys the plots use."""
+        s = self.summary
+        mode = s.get("mode")
+        self.sph = mode in ("sph_fluid", "sph_suspension")
+        rheo = s.get("rheology") if isinstance(s.get("rheology"), dict) else {}
+        parts = s.get("particles") if isinstance(s.get("particles"), dict) else {}
+        flat = dict(rheo)
+        flat["gdot"] = rheo.get("gdot_nominal")
+        flat["N"] = parts.get("spheres", "?")
+        flat["sphlub_version"] = s.get("sphlub_version", "?")
+        d = s.get("describe") if isinstance(s.get("describe"), dict) else {}
+        self.scene = Scene({"scene": (s.get("scene") or {}).get("name"),
+                            "sections": d.get("sections"), "scene_toml": d.get("scene_toml")})
+        self.summary = flat
 
     def _optional(self, name, required):
         path = os.path.join(self.dir, name)

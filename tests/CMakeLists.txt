@@ -9,6 +9,7 @@ foreach(src ${SPHLUB_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE sphlub::core sphlub_reference sphlub_validation
+    nlohmann_json::nlohmann_json
     GTest::gtest GTest::gtest_main sphlub_warnings sphlub_sanitizers)
   target_compile_definitions(${name} PRIVATE SPHLUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHLUB_BINARY="$<TARGET_FILE:sphlub>")
@@ -139,13 +140,33 @@ if(SPHLUB_HAVE_MPL)
   set_tests_properties(clients_plot_stokes_drag_bad_file PROPERTIES LABELS clients
     PASS_REGULAR_EXPRESSION "no_such_results.json: cannot read")
 endif()
-# `sphlub plot` on a short run of the default scene (the SPH suspension).
+# A short run of the default scene (the SPH suspension) with frames at steps 0, 19, 38: the
+# trajectory's two groups (h5py, MDAnalysis reads the spheres, ParaView both grids) and `sphlub plot`.
 set(clients_susp_dir ${CMAKE_BINARY_DIR}/clients_suspension_run)
 add_test(NAME clients_make_suspension_run
   COMMAND $<TARGET_FILE:sphlub> run --quiet --out ${clients_susp_dir}
-          --set run.strain=0.05 --set run.transient_strain=0.02)
+          --set run.strain=0.05 --set run.transient_strain=0.02 --set output.trajectory_every=19)
 set_tests_properties(clients_make_suspension_run PROPERTIES LABELS clients TIMEOUT 300
   FIXTURES_SETUP clients_suspension_run)
+if(SPHLUB_HAVE_H5PY)
+  add_test(NAME clients_h5md_suspension
+    COMMAND ${SPHLUB_PY} ${clients_src}/check_h5md_suspension.py ${clients_susp_dir} 0,19,38)
+  set_tests_properties(clients_h5md_suspension PROPERTIES LABELS clients
+    FIXTURES_REQUIRED clients_suspension_run)
+endif()
+if(SPHLUB_HAVE_H5PY AND SPHLUB_HAVE_MDA)
+  add_test(NAME clients_mdanalysis_suspension
+    COMMAND ${SPHLUB_PY} ${clients_src}/check_mdanalysis.py ${clients_susp_dir})
+  set_tests_properties(clients_mdanalysis_suspension PROPERTIES LABELS clients
+    FIXTURES_REQUIRED clients_suspension_run)
+endif()
+if(SPHLUB_PVPYTHON AND SPHLUB_XVFB AND SPHLUB_HAVE_H5PY)
+  add_test(NAME clients_paraview_suspension
+    COMMAND bash ${clients_src}/with_xvfb.sh ${SPHLUB_PVPYTHON}
+            ${clients_src}/check_paraview_suspension.py ${clients_susp_dir})
+  set_tests_properties(clients_paraview_suspension PROPERTIES LABELS clients TIMEOUT 300
+    FIXTURES_REQUIRED clients_suspension_run)
+endif()
 if(SPHLUB_HAVE_MPL)
   add_test(NAME clients_plot_suspension COMMAND $<TARGET_FILE:sphlub> plot ${clients_susp_dir})
   set_tests_properties(clients_plot_suspension PROPERTIES LABELS clients

@@ -3,6 +3,8 @@
 // outputs, checked checkpoints, and a step that would let spheres pass through each other. Each
 // test failed on the commit before its fix.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -313,9 +315,52 @@ TEST(Reliability, AStoppedRunSaysSoInItsSummary) {
                 out, dir),
             0)
       << out;
-  const std::string s = slurp(dir / "r/summary.json");
-  EXPECT_NE(s.find("\"steps_done\":50"), std::string::npos) << s.substr(0, 2000);
-  EXPECT_NE(s.find("\"interrupted\":true"), std::string::npos) << s.substr(0, 2000);
+  const nlohmann::json s = nlohmann::json::parse(slurp(dir / "r/summary.json"));
+  EXPECT_EQ(s["run"]["steps_done"], 50) << s["run"];
+  EXPECT_EQ(s["run"]["interrupted"], true) << s["run"];
+  EXPECT_GT(s["run"]["steps"].get<long>(), 50) << s["run"];
+}
+
+// summary.json has one layout for every mode (issue 16): the same top-level keys, the same keys
+// in `run`, `particles` and (sheared spheres) `rheology`, the mode's own section.
+TEST(Summary, OneSchemaForEveryMode) {
+  TmpDir dir("schema");
+  std::string out;
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"lubrication_dynamics",
+       "run ld_thinning --quiet --set run.strain=0.02 --set run.transient_strain=0 "
+       "--set box.length=[8.0,8.0,8.0]"},
+      {"sph_fluid", "run sph_couette --quiet --set run.steps=4"},
+      {"sph_suspension",
+       "run sph_suspension --quiet --set box.length=[7.0,7.0,7.0] --set spheres.phi=0.2 "
+       "--set spheres.min_gap=0.1 --set run.steps=4 --set run.transient_strain=0"}};
+  std::vector<nlohmann::json> sums;
+  for (const auto& [mode, cmd] : runs) {
+    const std::string o = dir / mode;
+    ASSERT_EQ(cli(cmd + " --out " + o, out, dir), 0) << out;
+    sums.push_back(nlohmann::json::parse(slurp(o + "/summary.json")));
+    const nlohmann::json& j = sums.back();
+    EXPECT_EQ(j["schema"], "sphlub-summary/2");
+    EXPECT_EQ(j["mode"], mode);
+    EXPECT_EQ(j["run"]["steps_done"], j["run"]["steps"]) << mode;
+    EXPECT_TRUE(j.contains(mode == "lubrication_dynamics" ? "lubrication_dynamics" : "sph"));
+    EXPECT_TRUE(j["describe"]["sections"].is_object()) << mode;
+  }
+  auto keys = [](const nlohmann::json& j) {
+    std::vector<std::string> k;
+    for (const auto& [key, v] : j.items())
+      if (key != "lubrication_dynamics" && key != "sph") k.push_back(key);
+    return k;
+  };
+  for (const nlohmann::json& j : sums) {
+    EXPECT_EQ(keys(j), keys(sums[0])) << j["mode"];
+    for (const char* sec : {"run", "particles"}) EXPECT_EQ(keys(j[sec]), keys(sums[0][sec]));
+  }
+  EXPECT_TRUE(sums[1]["rheology"].is_null());  // the fluid alone has no spheres
+  EXPECT_EQ(keys(sums[2]["rheology"]), keys(sums[0]["rheology"]));
+  EXPECT_GT(sums[0]["particles"]["spheres"].get<long>(), 10);
+  EXPECT_GT(sums[2]["particles"]["sphere_boundary"].get<long>(), 0);
+  EXPECT_EQ(sums[1]["particles"]["spheres"], 0);
 }
 
 TEST(Reliability, PlotKeepsItsScriptInAPrivateFolder) {

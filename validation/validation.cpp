@@ -1,12 +1,12 @@
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
 
-#include "io/json.hpp"
 #include "validation/cases.hpp"
 
 namespace sphlub {
@@ -123,26 +123,25 @@ int run_validation_cli(const std::vector<std::string>& names, bool quick, const 
       "{} of {} checks passed\n",
       std::count_if(rows.begin(), rows.end(), [](auto& r) { return r.passed; }), rows.size());
   if (!json.empty()) {
-    std::string j = "{\"cases\":[";
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      const CaseResult& r = rows[k];
-      j += std::string(k ? ",\n" : "\n") + "{\"name\":" + json_string(r.name) +
-           ",\"metric\":" + json_string(r.metric) + ",\"value\":" + json_number(r.value) +
-           ",\"reference\":" + json_number(r.reference) +
-           ",\"tolerance\":" + json_number(r.tolerance) +
-           ",\"passed\":" + (r.passed ? "true" : "false") +
-           ",\"wall_seconds\":" + json_number(r.wall_seconds) +
-           ",\"particles\":" + std::to_string(r.particles) +
-           ",\"steps\":" + std::to_string(r.steps) + ",\"detail\":" + json_string(r.detail) + "}";
-    }
-    j += std::string("\n],\"quick\":") + (quick ? "true" : "false") +
-         ",\"passed\":" + (all ? "true" : "false") + "}\n";
+    nlohmann::json cases = nlohmann::json::array();
+    for (const CaseResult& r : rows)
+      cases.push_back({{"name", r.name},
+                       {"metric", r.metric},
+                       {"value", r.value},
+                       {"reference", r.reference},
+                       {"tolerance", r.tolerance},
+                       {"passed", r.passed},
+                       {"wall_seconds", r.wall_seconds},
+                       {"particles", r.particles},
+                       {"steps", r.steps},
+                       {"detail", r.detail}});
+    const nlohmann::json j = {{"cases", cases}, {"quick", quick}, {"passed", all}};
     std::ofstream out(json);
     if (!out) {
       std::cerr << "sphlub: error: " << json << ": key '--json': cannot open for writing\n";
       return 2;
     }
-    out << j;
+    out << j.dump(1) << "\n";
   }
   return all ? 0 : 1;
 }

@@ -49,9 +49,12 @@ void print_fluid_result(const FluidRun& run, const FluidRunResult& res, const Ru
   const Scene& sc = run.scene();
   const FluidDerived& d = run.derived();
   const double n = static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary);
-  std::cout << fmt::format("SPH {}: {} steps to t = {:.6g} in {:.1f} s ({:.3g} particle-steps/s)\n",
-                           d.n_spheres > 0 ? "suspension" : "fluid", res.steps_done, run.time(),
-                           res.wall_seconds, res.steps_done * n / std::max(res.wall_seconds, 1e-9));
+  // the rate of the steps this process did (after a restart: those after the checkpoint)
+  std::cout << fmt::format(
+      "SPH {}: {} steps to t = {:.6g}; {} of them in {:.1f} s ({:.3g} particle-steps/s)\n",
+      d.n_spheres > 0 ? "suspension" : "fluid", res.steps_done, run.time(), run.driven_steps(),
+      res.wall_seconds,
+      static_cast<double>(run.driven_steps()) * n / std::max(res.wall_seconds, 1e-9));
   std::cout << fmt::format("reference: {}\n", d.flow_name);
   if (d.flow != FluidFlow::kNone)
     std::cout << fmt::format("last profile: max |SPH - analytic| / U_ref = {:.3e}\n",
@@ -89,9 +92,10 @@ void print_ld_result(const Simulation& sim, const RunResult& res, const RunOptio
                      bool trajectory) {
   std::cout << fmt::format(
       "eta_r = {:.4f} +- {:.4f}  (gdot_eff = {:.5g}, nominal {:.5g}; gdot* = {:.4g}; phi = {:.4f}; "
-      "N = {}; {} steps in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
+      "N = {}; {} steps, {} of them in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
-      sim.derived().phi, sim.derived().n, res.steps_done, res.wall_seconds, res.min_gap,
+      sim.derived().phi, sim.derived().n, res.steps_done, sim.driven_steps(), res.wall_seconds,
+      res.min_gap,
       res.momentum_residual);
   std::cout << warnings_text(res.warnings, sim.scene().integrator);
   std::cout << "outputs: " << o.out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "

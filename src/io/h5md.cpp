@@ -33,6 +33,9 @@ H5mdTrajectory::H5mdTrajectory(const std::string& path, const Box& box, const Sp
   f_.write_attr("/parameters", "units",
                 std::string("reduced: length a (sphere radius), viscosity eta0 (solvent), force "
                             "F0 (repulsion); time eta0 a^2/F0"));
+  // the spheres first, in creation order: MDAnalysis's H5MD reader takes the first group h5py
+  // lists, so it reads the spheres of an SPH suspension, not its fluid
+  f_.make_group("/particles", true);
   if (spheres) {
     add_group("spheres", spheres->size());
     const Group& g = groups_.back();

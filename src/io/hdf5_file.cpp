@@ -94,11 +94,14 @@ std::vector<std::string> File::members(const std::string& group) const {
   return names;
 }
 
-void File::make_group(const std::string& group) {
+void File::make_group(const std::string& group, bool creation_order) {
   if (exists(group)) return;
   Handle lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
   H5Pset_create_intermediate_group(lcpl.id, 1);
-  Handle g{H5Gcreate2(static_cast<hid_t>(id_), group.c_str(), lcpl.id, H5P_DEFAULT, H5P_DEFAULT),
+  Handle gcpl{H5Pcreate(H5P_GROUP_CREATE), H5Pclose};
+  if (creation_order)
+    H5Pset_link_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  Handle g{H5Gcreate2(static_cast<hid_t>(id_), group.c_str(), lcpl.id, gcpl.id, H5P_DEFAULT),
            H5Gclose};
   if (g.id < 0) fail(group, "cannot create the group");
 }

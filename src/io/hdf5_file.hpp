@@ -38,7 +38,9 @@ class File {
   void write_attr(const std::string& object, const std::string& name,
                   const std::vector<std::string>& values, bool scalar = false);
   void write_string(const std::string& dataset, const std::string& text);  // scalar string
-  void make_group(const std::string& group);
+  // `creation_order`: readers that honour it (h5py) list its members in the order they were
+  // created, not by name.
+  void make_group(const std::string& group, bool creation_order = false);
 
   // Time series: an extendible dataset of frames of shape frame_dims ({} for scalars), chunked
   // by frame, that append() grows by one frame.

@@ -1,19 +1,26 @@
 // FluidRun's describe text and JSON, and the outputs of an SPH run: summary.json,
 // timeseries.csv, profiles.csv, describe.txt, scene.toml and the SVG plots.
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "core/constants.hpp"
-#include "io/json.hpp"
 #include "io/sphere_files.hpp"
 #include "io/svg_plot.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/report.hpp"
+#include "sim/summary.hpp"
 
 namespace sphlub {
+
+double FluidRun::spheres_volume_fraction() const {
+  double vs = 0.0;
+  for (double a : sp_.radius) vs += 4.0 / 3.0 * kPi * a * a * a;
+  return vs / scene_.box.length.prod();
+}
 
 std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const {
   const FluidDerived& d = d_;
@@ -23,11 +30,9 @@ std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const 
   r.push_back(
       {"wall particles (layers per wall)", fmt::format("{} ({})", d.n_wall, d.wall_layers)});
   if (d.n_spheres > 0) {
-    double vs = 0.0;
-    for (double a : sp_.radius) vs += 4.0 / 3.0 * kPi * a * a * a;
     r.push_back(
         {"spheres (boundary particles)", fmt::format("{} ({})", d.n_spheres, d.n_boundary)});
-    r.push_back({"phi (volume fraction)", g(vs / scene_.box.length.prod())});
+    r.push_back({"phi (volume fraction)", g(spheres_volume_fraction())});
     r.push_back({"a/dx (sphere radius in lattice spacings)", g(sp_.max_radius() / d.dx)});
     r.push_back({"sphere motion", prescribed_ ? "prescribed" : "free rigid bodies"});
     r.push_back({"gdot (nominal 2 V_w / L_z) [F0/(eta0 a^2)]", g(d.gdot)});
@@ -113,18 +118,9 @@ std::string FluidRun::describe_text() const {
 }
 
 std::string FluidRun::describe_json() const {
-  std::string o = "{\"scene\":" + json_string(scene_.name) +
-                  ",\"title\":" + json_string(scene_.title) + ",\"mode\":\"sph_fluid\"";
-  o += ",\"units\":\"length a, viscosity eta0, force F0, time eta0 a^2/F0\",\"sections\":";
-  o += sections_json(fluid_sections(scene_));
-  o += ",\"derived\":{";
-  bool first = true;
-  for (const auto& [k, v] : derived_rows()) {
-    o += std::string(first ? "" : ",") + json_string(k) + ":" + json_string(v);
-    first = false;
-  }
-  o += "},\"scene_toml\":" + json_string(scene_.source_text) + "}";
-  return o;
+  nlohmann::json j = {{"scene", scene_.name}, {"title", scene_.title}, {"mode", mode()}};
+  j.update(describe_object(scene_, fluid_sections(scene_), derived_rows()));
+  return j.dump(1);
 }
 
 void write_fluid_outputs(const std::string& dir, const FluidRun& run, const FluidRunResult& res) {
@@ -133,65 +129,72 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   fs::create_directories(dir, ec);  // a failure shows as the first file's write error
   const FluidDerived& d = run.derived();
   const auto path = [&](const char* f) { return (fs::path(dir) / f).string(); };
-  const double n_part = static_cast<double>(d.n_fluid + d.n_wall);
-  std::string j = "{\"describe\":" + run.describe_json();
-  j += ",\"results\":{";
-  j += "\"steps_done\":" + std::to_string(res.steps_done);
-  j += ",\"time\":" + json_number(run.time());
-  j += ",\"interrupted\":" + std::string(res.interrupted ? "true" : "false");
+  ParticleCounts counts;
+  counts.spheres = d.n_spheres;
+  counts.fluid = d.n_fluid;
+  counts.wall = d.n_wall;
+  counts.sphere_boundary = d.n_boundary;
+  nlohmann::json j =
+      summary_head(run, res.steps_done, res.interrupted, res.wall_seconds, counts,
+                   static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary));
+  nlohmann::json sph = {{"profile_error_over_u_ref", res.profile_error},
+                        {"wall_stress_over_analytic", res.wall_stress_ratio},
+                        {"bulk_shear_rate", res.bulk_shear_rate},
+                        {"decay_rate_over_analytic", res.decay_rate_ratio},
+                        {"density_deviation",
+                         {{"max", res.density_dev_max},
+                          {"p99_mean", res.density_dev_p99_mean},
+                          {"max_sphere_distance", res.density_dev_sphere_dist},
+                          {"max_wall_distance", res.density_dev_wall_dist}}}};
   if (d.n_spheres > 0) {
-    j += ",\"warnings\":" + warnings_json(res.warnings);
-  }
-  j += ",\"wall_seconds\":" + json_number(res.wall_seconds);
-  j += ",\"particle_steps_per_second\":" +
-       json_number(res.steps_done * n_part / std::max(res.wall_seconds, 1e-9));
-  j += ",\"profile_error_over_u_ref\":" + json_number(res.profile_error);
-  j += ",\"wall_stress_over_analytic\":" + json_number(res.wall_stress_ratio);
-  j += ",\"bulk_shear_rate\":" + json_number(res.bulk_shear_rate);
-  j += ",\"decay_rate_over_analytic\":" + json_number(res.decay_rate_ratio);
-  j += ",\"density_deviation_max\":" + json_number(res.density_dev_max);
-  j += ",\"density_deviation_p99_mean\":" + json_number(res.density_dev_p99_mean);
-  j += ",\"density_deviation_max_sphere_distance\":" + json_number(res.density_dev_sphere_dist);
-  j += ",\"density_deviation_max_wall_distance\":" + json_number(res.density_dev_wall_dist);
-  if (d.n_spheres > 0) {
-    j += ",\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err);
-    j += ",\"gdot_eff\":" + json_number(res.gdot_eff) + ",\"gdot\":" + json_number(d.gdot);
-    j += ",\"samples_averaged\":" + std::to_string(res.samples_averaged);
-    j += ",\"min_gap\":" + json_number(res.min_gap);
-    j += ",\"phi_bulk\":" + json_number(res.phi_bulk);
-    // mean wall stress after the transient by component, and its share of eta_r
-    j += ",\"sigma_by_component\":{";
-    for (std::size_t c = 0; c < res.components.size(); ++c)
-      j += (c ? "," : "") + json_string(res.components[c]) + ":" +
-           json_number(res.sigma_component[c]);
-    j += "},\"eta_r_by_component\":{";
-    for (std::size_t c = 0; c < res.components.size(); ++c)
-      j += (c ? "," : "") + json_string(res.components[c]) + ":" +
-           json_number(res.sigma_component[c] / (d.eta * res.gdot_eff));
+    // mean wall stress after the transient by component (the fluid "sph" and each effect), and
+    // its share of eta_r
+    nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
+    for (std::size_t c = 0; c < res.components.size(); ++c) {
+      by_effect[res.components[c]] = res.sigma_component[c];
+      eta_by_effect[res.components[c]] = res.sigma_component[c] / (d.eta * res.gdot_eff);
+    }
+    if (run.scene().walls.enabled)
+      j["rheology"] = {
+          {"eta_r", res.eta_r},
+          {"eta_r_err", res.eta_r_err},
+          {"eta_r_definition", "sigma_xz(fluid and effects on walls) / (eta0 gdot_eff)"},
+          {"gdot_nominal", d.gdot},
+          {"gdot_star", shear_rate_to_star(d.gdot, d.eta)},
+          {"gdot_eff", res.gdot_eff},
+          {"gdot_eff_err", nullptr},
+          {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, d.eta)},
+          {"phi", run.spheres_volume_fraction()},
+          {"samples_averaged", res.samples_averaged},
+          {"transient_strain", run.scene().run.transient_strain},
+          {"min_gap", res.min_gap},
+          {"sigma_xz_by_effect", by_effect},
+          {"eta_r_by_effect", eta_by_effect}};
+    j["integrator"] = {{"warnings", warnings_object(res.warnings)},
+                       {"max_sweeps_used", nullptr},
+                       {"max_substeps_used", nullptr}};
     // the effects' pair stresses (sphere-sphere lubrication, repulsion): the part of the
-    // suspension stress they carry, over eta0 gdot_eff
-    j += "},\"virial_xz_by_effect\":{";
-    for (std::size_t c = 1; c < res.components.size(); ++c)
-      j += (c > 1 ? "," : "") + json_string(res.components[c]) + ":" +
-           json_number(res.virial_xz_component[c - 1]);
-    j += "},\"virial_eta_r_by_effect\":{";
-    for (std::size_t c = 1; c < res.components.size(); ++c)
-      j += (c > 1 ? "," : "") + json_string(res.components[c]) + ":" +
-           json_number(res.virial_xz_component[c - 1] / (d.eta * res.gdot_eff));
-    j += "}";
+    // suspension stress they carry, and over eta0 gdot_eff
+    nlohmann::json vir = nlohmann::json::object(), vir_eta = nlohmann::json::object();
+    for (std::size_t c = 1; c < res.components.size(); ++c) {
+      vir[res.components[c]] = res.virial_xz_component[c - 1];
+      vir_eta[res.components[c]] = res.virial_xz_component[c - 1] / (d.eta * res.gdot_eff);
+    }
+    sph["phi_bulk"] = res.phi_bulk;
+    sph["virial_xz_by_effect"] = vir;
+    sph["virial_eta_r_by_effect"] = vir_eta;
     // the SPH force and torque on each sphere at the end (at most 100 spheres listed)
     const FluidState& st = run.state();
-    j += ",\"sph_force_torque\":[";
+    nlohmann::json ft = nlohmann::json::array();
     for (std::size_t k = 0; k < st.body_force.size() && k < 100; ++k) {
       const Vec3 &f = st.body_force[k], &t = st.body_torque[k];
-      j += fmt::format("{}[{},{},{},{},{},{}]", k ? "," : "", json_number(f.x()),
-                       json_number(f.y()), json_number(f.z()), json_number(t.x()),
-                       json_number(t.y()), json_number(t.z()));
+      ft.push_back({f.x(), f.y(), f.z(), t.x(), t.y(), t.z()});
     }
-    j += "]";
+    sph["force_torque_on_spheres"] = ft;
   }
-  j += "}}\n";
-  write_file(path("summary.json"), j);
+  j["sph"] = sph;
+  j["describe"] = describe_object(run.scene(), fluid_sections(run.scene()), run.derived_rows());
+  write_summary(dir, j);
 
   std::ostringstream ts;
   ts << "# SPH fluid time series; scene " << run.scene().name << "; " << d.flow_name

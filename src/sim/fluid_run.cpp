@@ -289,8 +289,11 @@ void FluidRun::fluid_frame(FluidFrame& out) const {
 
 std::vector<Observable> FluidRun::observables() const {
   std::vector<Observable> out;
-  if (rs_.res.series.empty()) return out;
-  const FluidSample& q = rs_.res.series.back();
+  // the sample of this step if the run took one, else one of the current state (the SPH samples
+  // are instantaneous, so the same at any step)
+  const bool have = !rs_.res.series.empty() && rs_.res.series.back().step == step_count_;
+  const FluidSample fresh = have ? FluidSample{} : sample();
+  const FluidSample& q = have ? rs_.res.series.back() : fresh;
   out.push_back({"kinetic_energy", {q.kinetic}, {}, "F0 a"});
   out.push_back({"density_deviation", {q.density_dev}, {}, "1"});
   if (scene_.walls.enabled) {

@@ -181,6 +181,7 @@ class FluidRun final : public Run {
 
   std::string describe_text() const;
   std::string describe_json() const;
+  double spheres_volume_fraction() const;  // sphere volume over the box volume
   std::vector<std::pair<std::string, std::string>> derived_rows() const;
 
   // Run

@@ -3,12 +3,13 @@
 #include "io/sphere_files.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/json.hpp"
+#include "sim/summary.hpp"
 #include "io/output_files.hpp"
 #include "io/svg_plot.hpp"
 
@@ -16,13 +17,6 @@ namespace sphlub {
 
 void write_file(const std::string& path, const std::string& text) {
   write_file_atomic(path, text);
-}
-
-std::string warnings_json(const RunWarnings& w) {
-  return "{\"unconverged_sweep_steps\":" + std::to_string(w.unconverged_sweeps) +
-         ",\"substeps_capped_steps\":" + std::to_string(w.substeps_capped) +
-         ",\"substeps_redone\":" + std::to_string(w.substeps_redone) +
-         ",\"samples_gap_below_h_min\":" + std::to_string(w.gap_below_floor) + "}";
 }
 
 std::string warnings_text(const RunWarnings& w, const IntegratorParams& ip) {
@@ -44,24 +38,6 @@ std::string sections_text(const ParamSections& secs) {
                        p.dimension, p.doc);
   }
   return o;
-}
-
-std::string sections_json(const ParamSections& secs) {
-  std::string o = "{";
-  bool first = true;
-  for (const auto& [name, params] : secs) {
-    o += std::string(first ? "" : ",") + json_string(name) + ":{";
-    first = false;
-    bool f2 = true;
-    for (const ParamInfo& p : params) {
-      o += std::string(f2 ? "" : ",") + json_string(p.key) + ":{\"value\":" + json_string(p.value) +
-           ",\"default\":" + json_string(p.fallback) +
-           ",\"dimension\":" + json_string(p.dimension) + "}";
-      f2 = false;
-    }
-    o += "}";
-  }
-  return o + "}";
 }
 
 namespace {
@@ -145,19 +121,11 @@ std::string describe_text(const Simulation& sim) {
 }
 
 std::string describe_json(const Simulation& sim) {
-  std::string o = "{";
-  o +=
-      "\"scene\":" + json_string(sim.scene().name) + ",\"title\":" + json_string(sim.scene().title);
-  o += ",\"units\":\"length a, viscosity eta0, force F0, time eta0 a^2/F0\",\"sections\":";
-  o += sections_json(sections(sim));
-  o += ",\"derived\":{";
-  bool first = true;
-  for (const auto& [k, v] : derived_rows(sim)) {
-    o += std::string(first ? "" : ",") + json_string(k) + ":" + json_string(v);
-    first = false;
-  }
-  o += "},\"scene_toml\":" + json_string(sim.scene().source_text) + "}";
-  return o;
+  nlohmann::json j = {{"scene", sim.scene().name},
+                      {"title", sim.scene().title},
+                      {"mode", sim.mode()}};
+  j.update(describe_object(sim.scene(), sections(sim), derived_rows(sim)));
+  return j.dump(1);
 }
 
 std::string forces_csv(Simulation& sim) {
@@ -181,35 +149,36 @@ std::string forces_json(Simulation& sim) {
   sim.evaluate();
   const auto& ff = sim.force_field();
   const Spheres& s = sim.spheres();
-  auto vec = [](const Vec3& v) {
-    return "[" + json_number(v.x()) + "," + json_number(v.y()) + "," + json_number(v.z()) + "]";
+  auto vec = [](const Vec3& v) { return nlohmann::json{v.x(), v.y(), v.z()}; };
+  auto vecs = [&](const std::vector<Vec3>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const Vec3& x : v) a.push_back(vec(x));
+    return a;
   };
-  std::string o =
-      "{\"scene\":" + json_string(sim.scene().name) + ",\"n\":" + std::to_string(s.size());
-  o += ",\"units\":{\"force\":\"F0\",\"torque\":\"F0 a\",\"stress\":\"F0/a^2\"},\"components\":[";
   std::vector<Vec3> ft(s.size(), Vec3::Zero()), tt(s.size(), Vec3::Zero());
-  for (std::size_t c = 0; c < ff.components.size(); ++c) {
-    const ForceComponent& fc = ff.components[c];
-    o += std::string(c ? "," : "") + "{\"name\":" + json_string(fc.name) +
-         ",\"pair_count\":" + std::to_string(fc.pair_count) +
-         ",\"wall_count\":" + std::to_string(fc.wall_count) + ",\"wall_force\":[" +
-         vec(fc.wall_force[0]) + "," + vec(fc.wall_force[1]) + "],\"force\":[";
+  nlohmann::json comps = nlohmann::json::array();
+  for (const ForceComponent& fc : ff.components) {
     for (std::size_t i = 0; i < s.size(); ++i) {
-      o += (i ? "," : "") + vec(fc.force[i]);
       ft[i] += fc.force[i];
       tt[i] += fc.torque[i];
     }
-    o += "],\"torque\":[";
-    for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(fc.torque[i]);
     const Mat3 st = fc.stress(sim.geometry().box.volume());
-    o += "],\"stress\":[" + vec(st.row(0)) + "," + vec(st.row(1)) + "," + vec(st.row(2)) + "]}";
+    comps.push_back({{"name", fc.name},
+                     {"pair_count", fc.pair_count},
+                     {"wall_count", fc.wall_count},
+                     {"wall_force", {vec(fc.wall_force[0]), vec(fc.wall_force[1])}},
+                     {"force", vecs(fc.force)},
+                     {"torque", vecs(fc.torque)},
+                     {"stress", {vec(st.row(0)), vec(st.row(1)), vec(st.row(2))}}});
   }
-  o += "],\"total\":{\"force\":[";
-  for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(ft[i]);
-  o += "],\"torque\":[";
-  for (std::size_t i = 0; i < s.size(); ++i) o += (i ? "," : "") + vec(tt[i]);
-  o += "]},\"neighbor_pairs\":" + std::to_string(sim.neighbor_list().pairs().size()) + "}\n";
-  return o;
+  const nlohmann::json j = {
+      {"scene", sim.scene().name},
+      {"n", s.size()},
+      {"units", {{"force", "F0"}, {"torque", "F0 a"}, {"stress", "F0/a^2"}}},
+      {"components", comps},
+      {"total", {{"force", vecs(ft)}, {"torque", vecs(tt)}}},
+      {"neighbor_pairs", sim.neighbor_list().pairs().size()}};
+  return j.dump() + "\n";
 }
 
 std::string forces_text(Simulation& sim) {
@@ -280,46 +249,47 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   const Derived& d = sim.derived();
   const double eta0 = sim.scene().solvent.eta0;
 
-  std::string j = "{\n";
-  j += "\"sphlub_version\":" + json_string(SPHLUB_VERSION) + ",\n";
-  j += "\"eta_r\":" + json_number(res.eta_r) + ",\"eta_r_err\":" + json_number(res.eta_r_err) +
-       ",\n";
-  j += "\"eta_r_definition\":\"1 + sigma_xz(particles on walls) / (eta0 gdot_eff)\",\n";
-  j += "\"gdot_eff\":" + json_number(res.gdot_eff) +
-       ",\"gdot_eff_err\":" + json_number(res.gdot_eff_err) + ",\n";
-  j += "\"gdot_nominal\":" + json_number(d.gdot) + ",\"gdot_star\":" + json_number(d.gdot_star) +
-       ",\"gdot_eff_star\":" + json_number(shear_rate_to_star(res.gdot_eff, eta0)) + ",\n";
-  j += "\"sigma_xz\":" + json_number(res.sigma_particles + eta0 * res.gdot_eff) +
-       ",\"sigma_xz_particles\":" + json_number(res.sigma_particles) +
-       ",\"sigma_xz_particles_err\":" + json_number(res.sigma_particles_err) + ",\n";
-  j += "\"sigma_xz_by_component\":{";
-  for (std::size_t c = 0; c < res.components.size(); ++c)
-    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":" +
-         json_number(res.sigma_component[c]);
-  j += "},\n\"stress_tensor_by_component\":{";
+  ParticleCounts counts;
+  counts.spheres = d.n;
+  nlohmann::json j = summary_head(sim, res.steps_done, res.interrupted, res.wall_seconds, counts,
+                                  static_cast<double>(d.n));
+  nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
+  nlohmann::json tensors = nlohmann::json::object();
   for (std::size_t c = 0; c < res.components.size(); ++c) {
+    by_effect[res.components[c]] = res.sigma_component[c];
+    eta_by_effect[res.components[c]] = res.sigma_component[c] / (eta0 * res.gdot_eff);
     const Mat3& m = res.stress_component[c];
-    j += std::string(c ? "," : "") + json_string(res.components[c]) + ":[";
-    for (int r = 0; r < 3; ++r)
-      j += std::string(r ? "," : "") + "[" + json_number(m(r, 0)) + "," + json_number(m(r, 1)) +
-           "," + json_number(m(r, 2)) + "]";
-    j += "]";
+    tensors[res.components[c]] = {{m(0, 0), m(0, 1), m(0, 2)},
+                                  {m(1, 0), m(1, 1), m(1, 2)},
+                                  {m(2, 0), m(2, 1), m(2, 2)}};
   }
-  j += "},\n";
-  j += "\"phi\":" + json_number(d.phi) + ",\"N\":" + std::to_string(d.n) +
-       ",\"steps\":" + std::to_string(res.steps) +
-       ",\"steps_done\":" + std::to_string(res.steps_done) +
-       ",\"interrupted\":" + std::string(res.interrupted ? "true" : "false") +
-       ",\"dt\":" + json_number(d.dt) +
-       ",\"samples_averaged\":" + std::to_string(res.samples_averaged) + ",\n";
-  j += "\"min_gap\":" + json_number(res.min_gap) +
-       ",\"momentum_residual\":" + json_number(res.momentum_residual) +
-       ",\"max_sweeps_used\":" + std::to_string(res.max_sweeps_used) +
-       ",\"max_substeps_used\":" + std::to_string(res.max_substeps_used) + ",\n";
-  j += "\"warnings\":" + warnings_json(res.warnings) + ",\n";
-  j += "\"wall_seconds\":" + json_number(res.wall_seconds) + ",\n";
-  j += "\"scene\":" + describe_json(sim) + "\n}\n";
-  write_file((fs::path(dir) / "summary.json").string(), j);
+  if (sim.scene().walls.enabled)
+    j["rheology"] = {
+        {"eta_r", res.eta_r},
+        {"eta_r_err", res.eta_r_err},
+        {"eta_r_definition", "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)"},
+        {"gdot_nominal", d.gdot},
+        {"gdot_star", d.gdot_star},
+        {"gdot_eff", res.gdot_eff},
+        {"gdot_eff_err", res.gdot_eff_err},
+        {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, eta0)},
+        {"phi", d.phi},
+        {"samples_averaged", res.samples_averaged},
+        {"transient_strain", sim.scene().run.transient_strain},
+        {"min_gap", res.min_gap},
+        {"sigma_xz_by_effect", by_effect},
+        {"eta_r_by_effect", eta_by_effect}};
+  j["integrator"] = {{"warnings", warnings_object(res.warnings)},
+                     {"max_sweeps_used", res.max_sweeps_used},
+                     {"max_substeps_used", res.max_substeps_used}};
+  j["lubrication_dynamics"] = {{"sigma_xz", res.sigma_particles + eta0 * res.gdot_eff},
+                               {"sigma_xz_particles", res.sigma_particles},
+                               {"sigma_xz_particles_err", res.sigma_particles_err},
+                               {"stress_tensor_by_effect", tensors},
+                               {"min_gap", res.min_gap},
+                               {"momentum_residual", res.momentum_residual}};
+  j["describe"] = describe_object(sim.scene(), sections(sim), derived_rows(sim));
+  write_summary(dir, j);
 
   std::ostringstream ts;
   ts << "# sphlub time series; scene " << sim.scene().name

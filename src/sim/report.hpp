@@ -12,18 +12,17 @@ namespace sphlub {
 // Parameter tables by section, as `describe` prints them and summary.json stores them.
 using ParamSections = std::vector<std::pair<std::string, std::vector<ParamInfo>>>;
 std::string sections_text(const ParamSections& secs);  // "[section]" then one row per key
-std::string sections_json(const ParamSections& secs);  // {"section":{"key":{value,default,dim}}}
 // Writes `text` to `path` (InputError naming the path if it cannot).
 void write_file(const std::string& path, const std::string& text);
-// The integrator's warnings of a run (either mode) as a JSON object, and as the CLI's line
-// ("" when there is nothing to report).
-std::string warnings_json(const RunWarnings& w);
+// The integrator's warnings of a run (either mode) as the CLI's line ("" when there is nothing to
+// report; summary.hpp has them as JSON).
 std::string warnings_text(const RunWarnings& w, const IntegratorParams& ip);
 
 // Every effect and parameter with value, default and dimension; fields allocated; cut-offs;
 // units; derived quantities. The same text heads every output.
 std::string describe_text(const Simulation& sim);
-// The same as a JSON object (for summary.json).
+// The same as JSON (`describe --json`; summary.json's "describe" has these keys but scene, title
+// and mode).
 std::string describe_json(const Simulation& sim);
 
 // Per-sphere force and torque per effect, totals and pair counts, as JSON.

@@ -27,6 +27,7 @@ bool Run::drive(std::ostream* progress, RunObserver* observer) {
   auto last_print = t0;
   const long steps = planned_steps();
   const long k_start = loop_k_;  // > 0 when continuing from a checkpoint
+  driven_ = 0;
   if (!loop_started_) {
     loop_started_ = true;
     start();
@@ -57,6 +58,7 @@ bool Run::drive(std::ostream* progress, RunObserver* observer) {
       progress->flush();
     }
     loop_k_ = k;
+    driven_ = k - k_start;
     if (observer) observer->on_step(*this, k);  // the run state is complete for step k here
     if (k < steps && ((stop_flag_ && *stop_flag_) || (stop_at_ > 0 && k >= stop_at_))) {
       interrupted = true;

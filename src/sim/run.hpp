@@ -38,7 +38,7 @@ class RunObserver {
     (void)run;
     (void)k;
   }
-  // After each sample (every output.every steps and the last step); run.observables() holds it.
+  // After each sample (every output.every steps and the last step).
   virtual void on_sample(const Run& run) { (void)run; }
   // When the loop ends (the run's end, a stop request or a signal).
   virtual void on_end(const Run& run) { (void)run; }
@@ -89,6 +89,8 @@ class Run {
   // Steps done by the run loop so far (equal to step_count() unless the caller also stepped by
   // hand before driving).
   long loop_steps() const { return loop_k_; }
+  // Steps the last drive() did (fewer than loop_steps() after a restart): rates use these.
+  long driven_steps() const { return driven_; }
   bool loop_started() const { return loop_started_; }
 
   // Stops drive() after the step where *flag becomes non-zero (a signal handler's flag) or after
@@ -116,7 +118,9 @@ class Run {
   // fluid) and one frame of them.
   virtual std::vector<std::int64_t> fluid_species() const { return {}; }
   virtual void fluid_frame(FluidFrame& out) const { (void)out; }
-  // The quantities of the last sample, for the trajectory's /observables.
+  // The quantities of the current state, for a trajectory frame's /observables: the same names
+  // at every step (one entry per frame, as MDAnalysis's H5MD reader indexes them); a quantity
+  // averaged over a sample interval is NaN at a step where no sample was taken.
   virtual std::vector<Observable> observables() const = 0;
 
   // --- checkpoint and restart (sim/checkpoint.hpp writes the header: format, scene, clock) ---
@@ -151,6 +155,7 @@ class Run {
  private:
   bool loop_started_ = false;
   long loop_k_ = 0;
+  long driven_ = 0;
   bool progress_tty_ = false;
   const volatile std::sig_atomic_t* stop_flag_ = nullptr;
   long stop_at_ = 0;

@@ -1,5 +1,6 @@
 #include "sim/simulation.hpp"
 
+#include <limits>
 #include <fmt/format.h>
 #include <chrono>
 #include <cmath>
@@ -227,8 +228,15 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
 
 std::vector<Observable> Simulation::observables() const {
   std::vector<Observable> out;
-  const Sample* s = last_sample();
-  if (!s) return out;
+  // the sample of this step if one was taken (its interval averages), else NaN for them
+  const Sample* last = last_sample();
+  Sample none;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  none.strain = derived().gdot * time_;
+  none.sigma_particles = none.gdot_eff = none.min_gap = none.kinetic = nan;
+  none.sweeps = none.substeps = nan;
+  none.sigma.assign(ff_.components.size(), nan);
+  const Sample* s = last && last->step == step_count_ ? last : &none;
   const double eta0 = scene_.solvent.eta0;
   const double vol = geo_.box.volume();
   auto scalar = [&](const std::string& name, double v, const std::string& unit) {

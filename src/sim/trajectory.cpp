@@ -6,10 +6,6 @@
 
 namespace sphlub {
 
-namespace {
-constexpr double kFlushSeconds = 5.0;
-}
-
 TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Run& run)
     : h5_((std::filesystem::path(dir) / "trajectory.h5").string()),
       xdmf_((std::filesystem::path(dir) / "trajectory.xdmf").string()),
@@ -28,7 +24,6 @@ TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Run& run)
     w_ = std::make_unique<H5mdTrajectory>(h5_, run.trajectory_box(), s, species,
                                           run.scene().source_text, run.describe());
   }
-  last_flush_ = std::chrono::steady_clock::now();
 }
 
 void TrajectoryWriter::frame(const Run& run) {
@@ -40,9 +35,10 @@ void TrajectoryWriter::frame(const Run& run) {
     run.fluid_frame(fr);
     w_->write_fluid(run.step_count(), run.time(), fr.x, fr.v, fr.density, fr.pressure);
   }
+  for (const Observable& o : run.observables())
+    w_->write_observable(o.name, run.step_count(), run.time(), o.value, o.dims, o.unit);
   w_->flush();
   w_->write_xdmf(xdmf_);
-  last_flush_ = std::chrono::steady_clock::now();
 }
 
 void TrajectoryWriter::on_start(const Run& run) {
@@ -51,16 +47,6 @@ void TrajectoryWriter::on_start(const Run& run) {
 
 void TrajectoryWriter::on_step(const Run& run, long k) {
   if (every_ > 0 && k % every_ == 0) frame(run);
-}
-
-void TrajectoryWriter::on_sample(const Run& run) {
-  for (const Observable& o : run.observables())
-    w_->write_observable(o.name, run.step_count(), run.time(), o.value, o.dims, o.unit);
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_flush_).count() > kFlushSeconds) {
-    w_->flush();
-    last_flush_ = now;
-  }
 }
 
 void TrajectoryWriter::on_end(const Run& run) {

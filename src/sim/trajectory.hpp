@@ -2,16 +2,16 @@
 //
 // TrajectoryWriter: `trajectory.h5` (H5MD, io/h5md.hpp) with a frame of the run's particles at
 // the start, every output.trajectory_every steps and at the end (the spheres of a lubrication
-// run, the SPH particles of a fluid run, both groups for an SPH suspension), the mode's
-// observables at every sample, and `trajectory.xdmf` (ParaView) rewritten after each frame. The
-// file is flushed after every frame and at least every few seconds of samples, so a killed run
-// loses at most what came after the last flush. A run continued from a checkpoint appends to the
-// same file: what the stopped run wrote after its checkpoint is dropped first, so no frame or
-// sample appears twice and the steps keep increasing.
+// run, the SPH particles of a fluid run, both groups for an SPH suspension) and the mode's
+// observables at the same steps (Run::observables: one entry per frame, which is what
+// MDAnalysis's H5MD reader expects; every sample is in timeseries.csv), and `trajectory.xdmf`
+// (ParaView) rewritten after each frame. The file is flushed after every frame, so a killed run
+// loses at most what came after the last frame. A run continued from a checkpoint appends to the
+// same file: what the stopped run wrote after its checkpoint is dropped first, so no frame
+// appears twice and the steps keep increasing.
 //
 // CheckpointWriter: `checkpoint.h5` every `every` steps (replaced atomically).
 #pragma once
-#include <chrono>
 #include <memory>
 #include <string>
 
@@ -28,7 +28,6 @@ class TrajectoryWriter final : public RunObserver {
   TrajectoryWriter(const std::string& dir, const Run& run);
   void on_start(const Run& run) override;
   void on_step(const Run& run, long k) override;
-  void on_sample(const Run& run) override;
   void on_end(const Run& run) override;
   const std::string& h5_path() const { return h5_; }
   // Whether the file was continued from an earlier run (restart) rather than created.
@@ -41,7 +40,6 @@ class TrajectoryWriter final : public RunObserver {
   long every_;
   long last_frame_step_ = -1;
   bool continued_ = false;
-  std::chrono::steady_clock::time_point last_flush_;
 };
 
 class CheckpointWriter final : public RunObserver {

@@ -72,7 +72,38 @@ def run_sphlub(a, out: Path) -> tuple[int, list[str]]:
 
 
 def results_of(summary: dict, mode: str) -> dict:
-    """The fields both summary.json layouts share, under one set of names."""
+    """The fields of a run's summary.json the studies use, under one set of names (schema 2, one
+    layout for every mode; the two earlier layouts are still read)."""
+    if str(summary.get("schema", "")).startswith("sphlub-summary/"):
+        run, rh, parts = summary["run"], summary["rheology"], summary["particles"]
+        out = {
+            "eta_r": rh["eta_r"], "eta_r_err": rh["eta_r_err"], "gdot_eff": rh["gdot_eff"],
+            "gdot_nominal": rh["gdot_nominal"], "min_gap": rh["min_gap"],
+            "samples_averaged": rh["samples_averaged"], "steps": run["steps_done"],
+            "interrupted": run["interrupted"], "wall_seconds": run["wall_seconds"],
+            "warnings": (summary.get("integrator") or {}).get("warnings"),
+            "n_spheres": parts["spheres"],
+        }
+        if mode == "sph":
+            sph = summary["sph"]
+            dd = sph["density_deviation"]
+            out.update({
+                "phi_bulk": sph.get("phi_bulk"),
+                "eta_r_by_component": rh.get("eta_r_by_effect"),
+                "virial_eta_r_by_effect": sph.get("virial_eta_r_by_effect"),
+                "density_deviation_max": dd.get("max"),
+                "density_deviation_p99_mean": dd.get("p99_mean"),
+                "density_deviation_max_sphere_distance": dd.get("max_sphere_distance"),
+                "density_deviation_max_wall_distance": dd.get("max_wall_distance"),
+                "n_boundary_particles": f"{parts['spheres']} ({parts['sphere_boundary']})",
+            })
+        else:
+            out.update({
+                "sigma_xz_by_component": rh.get("sigma_xz_by_effect"),
+                "max_sweeps_used": summary["integrator"]["max_sweeps_used"],
+                "phi": rh["phi"],
+            })
+        return out
     if mode == "sph":
         r = summary["results"]
         derived = summary["describe"].get("derived", {})

@@ -78,7 +78,9 @@ def main(run_dir):
     for name in ("eta_r", "gdot_eff", "sigma_xz_particles", "min_gap", "sweeps_per_step"):
         check(name in obs, f"observable {name} missing")
         if name in obs:
-            series(obs, name)
+            g = series(obs, name)
+            # one entry per frame (MDAnalysis's H5MD reader indexes observables by frame)
+            check(np.array_equal(g["step"][:], pos["step"][:]), f"observable {name}: not the frame steps")
     stresses = [k for k in obs if k.startswith("stress_")]
     check(stresses and all(obs[k]["value"].shape[1:] == (3, 3) for k in stresses), "stress tensors")
 

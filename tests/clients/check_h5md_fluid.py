@@ -36,8 +36,9 @@ def main(run_dir, expected_steps=None):
         summary = json.load(fh)
     derived = summary["describe"]["derived"]
     fluid_sec = summary["describe"]["sections"]["fluid"]
-    n_fluid = int(derived["fluid particles"])
-    n_wall = int(derived["wall particles (layers per wall)"].split()[0])
+    check(summary["mode"] == "sph_fluid", f"summary.json mode {summary['mode']}")
+    n_fluid = summary["particles"]["fluid"]
+    n_wall = summary["particles"]["wall"]
     rho_ref = float(derived["rho_ref = m d_lattice [eta0^2/(F0 a^2)]"])
     v_wall = float(derived["V_w (wall speed) [a/t0]"])
     mass = float(fluid_sec["density"]["value"]) * float(fluid_sec["dx"]["value"]) ** 3
@@ -101,30 +102,21 @@ def main(run_dir, expected_steps=None):
     rho_ref = float(np.median(rho0))
     dev = np.abs(fl["density/value"][:, sp == 0] / rho_ref - 1.0)
     check(np.max(dev) < 0.05, f"fluid densities off rho_ref by up to {np.max(dev):.3g}")
-    # observables are recorded at every sample (every output.every steps and the last step, not
-    # at step 0); compare them with the particle data at the frames that coincide with a sample
+    # observables: one entry per frame, at the frame steps (MDAnalysis's H5MD reader indexes
+    # them by frame)
     obs = f["observables"]
-    obs_steps = None
     for name in ("kinetic_energy", "density_deviation", "sigma_xz_wall_bottom", "sigma_xz_wall_top"):
         check(name in obs, f"observable {name} missing")
         if name in obs:
-            g = obs[name]
-            s_obs = g["step"][:]
-            check(len(s_obs) > 0 and np.all(np.diff(s_obs) > 0), f"observable {name} steps {s_obs}")
-            obs_steps = s_obs if obs_steps is None else obs_steps
-            check(np.array_equal(s_obs, obs_steps), f"observable {name} steps differ")
-    if obs_steps is not None:
-        check(obs_steps[-1] == steps[-1], f"no sample at the last frame {steps[-1]}")
-        fi = [i for i, s in enumerate(steps) if s in set(obs_steps)]
-        oi = [int(np.where(obs_steps == steps[i])[0][0]) for i in fi]
-        check(len(fi) >= 1, "no frame coincides with a sample")
-    if "density_deviation" in obs and obs_steps is not None:
-        check(np.allclose(obs["density_deviation/value"][oi], np.max(dev[fi], axis=1), rtol=1e-6,
+            g = timed(obs, name, n_frames)
+            check(np.array_equal(g["step"][:], steps), f"observable {name} steps differ")
+    if "density_deviation" in obs:
+        check(np.allclose(obs["density_deviation/value"][:], np.max(dev, axis=1), rtol=1e-6,
                           atol=1e-12), "density_deviation differs from the particle densities")
-    if "kinetic_energy" in obs and obs_steps is not None:
-        vf = fl["velocity/value"][:, sp == 0][fi]
+    if "kinetic_energy" in obs:
+        vf = fl["velocity/value"][:, sp == 0]
         ke = 0.5 * mass * np.sum(vf * vf, axis=(1, 2))
-        check(np.allclose(obs["kinetic_energy/value"][oi], ke, rtol=1e-9, atol=1e-300),
+        check(np.allclose(obs["kinetic_energy/value"][:], ke, rtol=1e-9, atol=1e-300),
               "kinetic_energy differs from the particle velocities")
 
     with open(os.path.join(run_dir, "scene.toml")) as fh:

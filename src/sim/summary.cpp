@@ -1,0 +1,63 @@
+#include "sim/summary.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace sphlub {
+
+nlohmann::json describe_object(const Scene& sc, const ParamSections& secs, const DerivedRows& rows) {
+  nlohmann::json sections = nlohmann::json::object();
+  for (const auto& [name, params] : secs) {
+    nlohmann::json s = nlohmann::json::object();
+    for (const ParamInfo& p : params)
+      s[p.key] = {{"value", p.value}, {"default", p.fallback}, {"dimension", p.dimension}};
+    sections[name] = std::move(s);
+  }
+  nlohmann::json derived = nlohmann::json::object();
+  for (const auto& [k, v] : rows) derived[k] = v;
+  return {{"units", "length a, viscosity eta0, force F0, time eta0 a^2/F0"},
+          {"sections", std::move(sections)},
+          {"derived", std::move(derived)},
+          {"scene_toml", sc.source_text}};
+}
+
+nlohmann::json warnings_object(const RunWarnings& w) {
+  return {{"unconverged_sweep_steps", w.unconverged_sweeps},
+          {"substeps_capped_steps", w.substeps_capped},
+          {"substeps_redone", w.substeps_redone},
+          {"samples_gap_below_h_min", w.gap_below_floor}};
+}
+
+nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted,
+                            double wall_seconds, const ParticleCounts& counts,
+                            double particle_steps) {
+  // the rate of this process's steps (a restarted run timed only the steps after its checkpoint)
+  const double rate = static_cast<double>(run.driven_steps()) / std::max(wall_seconds, 1e-9);
+  nlohmann::json j;
+  j["schema"] = kSummarySchema;
+  j["sphlub_version"] = SPHLUB_VERSION;
+  j["mode"] = run.mode();
+  j["scene"] = {{"name", run.scene().name}, {"title", run.scene().title}};
+  j["run"] = {{"steps", run.planned_steps()},
+              {"steps_done", steps_done},
+              {"interrupted", interrupted},
+              {"time", run.time()},
+              {"dt", run.time_step()},
+              {"wall_seconds", wall_seconds},
+              {"steps_per_second", rate},
+              {"particle_steps_per_second", rate * particle_steps}};
+  j["particles"] = {{"spheres", counts.spheres},
+                    {"fluid", counts.fluid},
+                    {"wall", counts.wall},
+                    {"sphere_boundary", counts.sphere_boundary}};
+  j["rheology"] = nullptr;
+  j["integrator"] = nullptr;
+  return j;
+}
+
+void write_summary(const std::string& dir, const nlohmann::json& summary) {
+  write_file((std::filesystem::path(dir) / "summary.json").string(), summary.dump(1) + "\n");
+}
+
+}  // namespace sphlub
