@@ -73,7 +73,7 @@ endif()
 # The library: every layer of src/ except the app.
 file(GLOB SPHLUB_CORE_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/kernels/*.cpp src/sph/*.cpp src/neighbor/*.cpp src/boundary/*.cpp src/effects/*.cpp
-  src/integrators/*.cpp src/observables/*.cpp src/io/*.cpp src/sim/*.cpp)
+  src/integrators/*.cpp src/observables/*.cpp src/io/*.cpp src/setup/*.cpp src/sim/*.cpp)
 # The example scenes (data/scenes/*.toml) are compiled in; regenerated when any changes.
 file(GLOB SPHLUB_SCENES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/scenes/*.toml)
 set(SPHLUB_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_scenes.cpp)

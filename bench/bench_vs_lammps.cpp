@@ -29,6 +29,7 @@
 
 #include "core/constants.hpp"
 #include "io/scene.hpp"
+#include "setup/build_spheres.hpp"
 #include "reference/drivers/lammps_session.hpp"
 #include "sim/simulation.hpp"
 

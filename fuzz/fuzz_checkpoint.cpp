@@ -1,6 +1,6 @@
-// libFuzzer target: the checkpoint reader, restart_from_checkpoint(path) (src/sim/checkpoint.cpp):
-// it opens the HDF5 file, parses the stored scene, rebuilds the spheres and the run state and
-// constructs the Simulation (neighbour list, first force evaluation). The input is written to a
+// libFuzzer target: the checkpoint reader, restart_run(path) (src/sim/checkpoint.cpp): it opens
+// the HDF5 file, parses the stored scene, builds the run of its mode (Simulation, or FluidRun for
+// an SPH scene) and loads its state (spheres, particles, the run loop's sums). The input is written to a
 // scratch file and loaded. The seeds in corpus/checkpoint/ are checkpoints written by
 // `sphlub run ld_thinning --checkpoint-every N --stop-after N`.
 //
@@ -22,12 +22,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string& path = sphlub_fuzz::scratch_path(".h5");
   sphlub_fuzz::write_scratch(path, data, size);
   sphlub_fuzz::expect_documented_errors([&] {
-    auto sim = sphlub::restart_from_checkpoint(path);
-    (void)sim;
+    auto run = sphlub::restart_run(path);
+    (void)run;
   });
   const ssize_t open = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
   if (open != 0)
     sphlub_fuzz::finding(std::to_string(open) +
-                         " HDF5 object(s) still open after restart_from_checkpoint returned");
+                         " HDF5 object(s) still open after restart_run returned");
   return 0;
 }

@@ -122,7 +122,9 @@ TEST(Checkpoint, BadFilesAreInputErrors) {
 
 namespace {
 
-bool same(double u, double w) { return u == w || (std::isnan(u) && std::isnan(w)); }
+bool same(double u, double w) {
+  return u == w || (std::isnan(u) && std::isnan(w));
+}
 
 // Runs `sc` straight, and again stopped at `stop` + checkpoint + restart; the two must agree bit
 // for bit: every particle's state and last acceleration, the spheres, every sample and profile.
@@ -191,8 +193,8 @@ void expect_sph_restart_bitwise(const Scene& sc, long stop) {
 // The SPH fluid alone: plane Couette start-up, stopped between two samples and between two
 // neighbour-list builds (the restart rebuilds the list from the positions of its last build).
 TEST(Checkpoint, SphFluidRestartContinuesBitForBit) {
-  const Scene sc = load_scene("sph_couette", {"run.steps=50", "output.every=20",
-                                              "output.progress=false"});
+  const Scene sc =
+      load_scene("sph_couette", {"run.steps=50", "output.every=20", "output.progress=false"});
   expect_sph_restart_bitwise(sc, 27);
 }
 

@@ -1,5 +1,5 @@
 // Random packings checked against independent O(N^2) loops, and find_overlaps against brute force.
-#include "io/packing.hpp"
+#include "setup/packing.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,9 +4,9 @@
 // test failed on the commit before its fix.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -18,8 +18,9 @@
 
 #include "core/error.hpp"
 #include "io/output_files.hpp"
-#include "io/packing.hpp"
+#include "setup/packing.hpp"
 #include "io/scene.hpp"
+#include "setup/build_spheres.hpp"
 #include "io/sphere_files.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"

@@ -560,6 +560,9 @@ TEST(Sph, SpheresAgainstOracle) {
     if (variant >= 3) {
       fp.sphere_beta_max = std::numeric_limits<double>::infinity();
       fp.sphere_dfs_floor = 0.5 * dx;
+    } else {
+      fp.sphere_beta_max = 1.5;  // MCF's cap (mcf_colloid_dist_ratio_max 0.5), no floor
+      fp.sphere_dfs_floor = 0.0;
     }
     std::vector<Vec3> acc1, acc2;
     FluidState s1 = s, s2 = s;
@@ -584,7 +587,9 @@ TEST(Sph, SpheresAgainstOracle) {
       ref[i] = s.sphere[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / fp.mass);
       total += f[i];
       fmax = std::max(fmax, f[i].norm());
-      if (s.sphere[i] >= 0) EXPECT_EQ(acc1[i], Vec3::Zero());
+      if (s.sphere[i] >= 0) {
+        EXPECT_EQ(acc1[i], Vec3::Zero());
+      }
     }
     EXPECT_LT(max_rel(acc1, ref), 1e-12) << variant;
     EXPECT_LT(max_rel(acc2, ref), 1e-12) << variant;

@@ -1,11 +1,11 @@
 #include "validation/validation.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "validation/cases.hpp"
 

@@ -95,8 +95,7 @@ void print_ld_result(const Simulation& sim, const RunResult& res, const RunOptio
       "N = {}; {} steps, {} of them in {:.1f} s; min gap {:.3e} a; momentum residual {:.1e})\n",
       res.eta_r, res.eta_r_err, res.gdot_eff, sim.derived().gdot, sim.derived().gdot_star,
       sim.derived().phi, sim.derived().n, res.steps_done, sim.driven_steps(), res.wall_seconds,
-      res.min_gap,
-      res.momentum_residual);
+      res.min_gap, res.momentum_residual);
   std::cout << warnings_text(res.warnings, sim.scene().integrator);
   std::cout << "outputs: " << o.out_dir << "/summary.json, timeseries.csv, gap_samples.csv, "
             << (res.profile.z.empty() ? "" : "velocity_profile.csv, ")

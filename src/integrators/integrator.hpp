@@ -1,14 +1,14 @@
 // Time integrators for the spheres.
 //
 // "splitting" (physics.md 2.6 and 3.4; Bian & Ellero, CPC 185, 53 (2014)): per sub-step h
-//   1. explicit kick by the conservative effects (repulsion): v += h F(x)/m;
-//   2. every implicit (velocity-dependent) effect: pairwise backward-Euler sweeps over its pairs,
-//      N_sweep sweeps of h/N_sweep, N_sweep adapted by halving/doubling until the relative L2
-//      change of the sphere velocities is below sweep_tol (JNNFM 233, 37 (2016) Eq. 16);
-//   3. drift x += h v, forces at the new positions.
-//   The kick is split into N_sweep equal parts, one before each sweep, so that the sweeps
-//   integrate m dv/dt = F - R v and a pair pushed by a force relaxes to the overdamped velocity
-//   F/zeta whatever h m_r/zeta is. The
+//   1. N_sweep sweeps of h/N_sweep, each one (a) an explicit kick by the conservative effects
+//      (repulsion, forces at the sub-step's start positions) v += (h/N_sweep) F(x)/m, then (b)
+//      for every implicit (velocity-dependent) effect pairwise backward-Euler updates over its
+//      pairs; N_sweep adapted by halving/doubling until the relative L2 change of the sphere
+//      velocities is below sweep_tol (JNNFM 233, 37 (2016) Eq. 16);
+//   2. drift x += h v, forces at the new positions.
+//   The kick sits inside each sweep, so that the sweeps integrate m dv/dt = F - R v and a pair
+//   pushed by a force relaxes to the overdamped velocity F/zeta whatever h m_r/zeta is. The
 //   step dt is split into n_sub sub-steps where the stiff repulsion needs it:
 //   h^2 k/(m_r + h zeta) <= substep_safety^2 for every repelling pair (k = |dF/ds|, zeta the
 //   lubrication normal resistance); the lubrication itself never limits h.

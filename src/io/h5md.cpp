@@ -171,9 +171,8 @@ void H5mdTrajectory::begin_frame(Group& g, long step, double time, std::size_t n
   g.frame_times.emplace_back(step, time);
 }
 
-void H5mdTrajectory::append_vectors(const Group& g, const std::string& name, long step,
-                                    double time, const std::vector<Vec3>& v,
-                                    const std::string& unit) {
+void H5mdTrajectory::append_vectors(const Group& g, const std::string& name, long step, double time,
+                                    const std::vector<Vec3>& v, const std::string& unit) {
   const std::string e = element(g, name);
   series(e, false, {g.n, 3}, unit);
   stamp(e, step, time);
@@ -186,9 +185,8 @@ void H5mdTrajectory::append_vectors(const Group& g, const std::string& name, lon
   f_.append(e + "/value", flat);
 }
 
-void H5mdTrajectory::append_scalars(const Group& g, const std::string& name, long step,
-                                    double time, const std::vector<double>& v,
-                                    const std::string& unit) {
+void H5mdTrajectory::append_scalars(const Group& g, const std::string& name, long step, double time,
+                                    const std::vector<double>& v, const std::string& unit) {
   const std::string e = element(g, name);
   if (v.size() != g.n)
     throw SimulationError(
@@ -249,8 +247,7 @@ void H5mdTrajectory::write_fluid(long step, double time, const std::vector<Vec3>
   append_scalars(g, "pressure", step, time, pressure, "F0/a^2");
 }
 
-std::string H5mdTrajectory::xdmf_grid(const Group& g, std::size_t k,
-                                      const std::string& in) const {
+std::string H5mdTrajectory::xdmf_grid(const Group& g, std::size_t k, const std::string& in) const {
   // geometry and attributes are hyperslabs of the H5MD datasets (no data is copied); the file
   // name is relative, so the pair can be moved together
   const std::string h5 = std::filesystem::path(path_).filename().string();
@@ -259,8 +256,8 @@ std::string H5mdTrajectory::xdmf_grid(const Group& g, std::size_t k,
   auto slab = [&](const std::string& dataset, int width) {
     const bool vec = width > 1;
     const std::string dims = vec ? fmt::format("{} {}", n, width) : fmt::format("{}", n);
-    const std::string sel = vec ? fmt::format("{} 0 0 1 1 1 1 {} {}", k, n, width)
-                                : fmt::format("{} 0 1 1 1 {}", k, n);
+    const std::string sel =
+        vec ? fmt::format("{} 0 0 1 1 1 1 {} {}", k, n, width) : fmt::format("{} 0 1 1 1 {}", k, n);
     return fmt::format(
         "{i}    <DataItem ItemType=\"HyperSlab\" Dimensions=\"{d}\" Type=\"HyperSlab\">\n"
         "{i}      <DataItem Dimensions=\"{r} {a}\" Format=\"XML\">{s}</DataItem>\n"
@@ -275,14 +272,14 @@ std::string H5mdTrajectory::xdmf_grid(const Group& g, std::size_t k,
     int width;
     bool constant, integer;
   };
-  const std::vector<Array> arrays =
-      g.name == "spheres" ? std::vector<Array>{{"radius", 1, true, false},
-                                               {"velocity", 3, false, false},
-                                               {"angular_velocity", 3, false, false}}
-                          : std::vector<Array>{{"velocity", 3, false, false},
-                                               {"density", 1, false, false},
-                                               {"pressure", 1, false, false},
-                                               {"species", 1, true, true}};
+  const std::vector<Array> arrays = g.name == "spheres"
+                                        ? std::vector<Array>{{"radius", 1, true, false},
+                                                             {"velocity", 3, false, false},
+                                                             {"angular_velocity", 3, false, false}}
+                                        : std::vector<Array>{{"velocity", 3, false, false},
+                                                             {"density", 1, false, false},
+                                                             {"pressure", 1, false, false},
+                                                             {"species", 1, true, true}};
   std::string x = fmt::format(
       "{i}<Grid Name=\"{g}_step_{s}\" GridType=\"Uniform\">\n{i}  <Time Value=\"{t:.17g}\"/>\n"
       "{i}  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{n}\"/>\n"

@@ -43,10 +43,10 @@ long long element_count(hid_t space) {
 
 File::File(const std::string& path, Mode mode) : path_(path) {
   silence();
-  hid_t id = mode == Mode::kRead        ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
-             : mode == Mode::kReadWrite ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
-                                        : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT,
-                                                    H5P_DEFAULT);
+  hid_t id = mode == Mode::kRead ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
+             : mode == Mode::kReadWrite
+                 ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
+                 : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0)
     throw InputError(path, "",
                      mode == Mode::kRead        ? "cannot open as an HDF5 file for reading"

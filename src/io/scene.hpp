@@ -273,15 +273,6 @@ Scene parse_scene(const std::string& text, const std::string& name, const std::s
 // Loads `spec`: an existing file, else an embedded scene name; empty means the default scene.
 Scene load_scene(const std::string& spec, const std::vector<std::string>& overrides = {});
 
-// Builds the spheres of a scene (packing or file), checks them, sets initial velocities.
-Spheres build_spheres(const Scene& scene);
-// The spheres' mass density the scene gives (from spheres.stokes under shear, else
-// spheres.density), in eta0^2/(F0 a^2).
-double sphere_density(const Scene& scene);
-// The number of spheres a packing scene (spheres.source = "packing") holds: spheres.n, or the
-// count for spheres.phi in the box. Throws InputError when it is beyond what a packing may hold.
-long packed_sphere_count(const Scene& scene);
-
 // Names of the embedded scenes, and their text ("" if unknown).
 std::vector<std::string> embedded_scene_names();
 std::string embedded_scene(const std::string& name);

@@ -11,7 +11,8 @@
 #include "core/error.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_files.hpp"
-#include "io/packing.hpp"
+#include "setup/build_spheres.hpp"
+#include "setup/packing.hpp"
 #include "sim/fluid_run.hpp"
 
 namespace sphlub {
@@ -343,9 +344,9 @@ void Simulation::load(const h5::File& f) {
   long k = 0;
   read_run_state(f, rs_, started, k);
   if (k != step_count_)
-    throw InputError(path, "/run",
-                     fmt::format("the run state is at step {} but the clock at step {}", k,
-                                 step_count_));
+    throw InputError(
+        path, "/run",
+        fmt::format("the run state is at step {} but the clock at step {}", k, step_count_));
   set_clock(step_count_, time_, started, k);
 }
 
@@ -396,9 +397,9 @@ std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path) {
     run.release();
     return std::unique_ptr<Simulation>(sim);
   }
-  throw InputError(path, "mode",
-                   fmt::format("a checkpoint of an {} run, not of lubrication dynamics",
-                               run->mode()));
+  throw InputError(
+      path, "mode",
+      fmt::format("a checkpoint of an {} run, not of lubrication dynamics", run->mode()));
 }
 
 }  // namespace sphlub

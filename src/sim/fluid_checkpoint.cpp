@@ -48,9 +48,9 @@ std::vector<double> vec3_flat(const Vec3* v, std::size_t n) {
 // A whole number in [0, max] stored as a double.
 long count_of(const h5::File& f, const std::string& object, double v, double max = 1e15) {
   if (!(v >= 0.0 && v <= max && v == std::floor(v)))
-    throw InputError(f.path(), object,
-                     fmt::format("{} is not a count (a whole number in [0, {:g}])",
-                                 format_number(v), max));
+    throw InputError(
+        f.path(), object,
+        fmt::format("{} is not a count (a whole number in [0, {:g}])", format_number(v), max));
   return static_cast<long>(v);
 }
 
@@ -201,8 +201,8 @@ void FluidRun::load(const h5::File& f) {
   s_.body_torque = std::move(bt);
   for (std::size_t k = 0; k < s_.bodies.size(); ++k) {
     const double* b = &bodies[10 * k];
-    s_.bodies[k] = FluidBody{Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5]),
-                             Vec3(b[6], b[7], b[8]), b[9]};
+    s_.bodies[k] =
+        FluidBody{Vec3(b[0], b[1], b[2]), Vec3(b[3], b[4], b[5]), Vec3(b[6], b[7], b[8]), b[9]};
   }
   solver_->visit([&](auto& sph) { sph.restore_neighbors(nbx); });
   if (sp_.size() > 0 && snl_) {
@@ -225,9 +225,9 @@ void FluidRun::load(const h5::File& f) {
   const bool started = f.read_attr_double(r, "started") != 0.0;
   const long k = count("k");
   if (k != step_count_)
-    throw InputError(path, r,
-                     fmt::format("the run state is at step {} but the clock at step {}", k,
-                                 step_count_));
+    throw InputError(
+        path, r,
+        fmt::format("the run state is at step {} but the clock at step {}", k, step_count_));
   rs_ = FluidRunState();
   rs_.next_profile = count("next_profile");
   rs_.gap_pairs_seen = static_cast<std::size_t>(count("gap_pairs_seen"));
@@ -282,14 +282,15 @@ void FluidRun::load(const h5::File& f) {
     const std::size_t nl = static_cast<std::size_t>(count_of(f, pg + "layers", layers[q], 1e9));
     if (nl != shape.coord.size() || at + nl > coord.size() || at + nl > value.size() ||
         at + nl > analytic.size() || at + nl > cnt.size())
-      throw InputError(path, pg + "layers",
-                       "the profile arrays do not match the scene's layers");
+      throw InputError(path, pg + "layers", "the profile arrays do not match the scene's layers");
     FluidProfile p;
     p.time = pt[q];
     p.coordinate = shape.coordinate;
     p.quantity = shape.quantity;
-    p.coord.assign(coord.begin() + static_cast<long>(at), coord.begin() + static_cast<long>(at + nl));
-    p.value.assign(value.begin() + static_cast<long>(at), value.begin() + static_cast<long>(at + nl));
+    p.coord.assign(coord.begin() + static_cast<long>(at),
+                   coord.begin() + static_cast<long>(at + nl));
+    p.value.assign(value.begin() + static_cast<long>(at),
+                   value.begin() + static_cast<long>(at + nl));
     p.analytic.assign(analytic.begin() + static_cast<long>(at),
                       analytic.begin() + static_cast<long>(at + nl));
     p.count.assign(cnt.begin() + static_cast<long>(at), cnt.begin() + static_cast<long>(at + nl));

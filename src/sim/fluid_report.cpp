@@ -134,9 +134,8 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   counts.fluid = d.n_fluid;
   counts.wall = d.n_wall;
   counts.sphere_boundary = d.n_boundary;
-  nlohmann::json j =
-      summary_head(run, res.steps_done, res.interrupted, res.wall_seconds, counts,
-                   static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary));
+  nlohmann::json j = summary_head(run, res.steps_done, res.interrupted, res.wall_seconds, counts,
+                                  static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary));
   nlohmann::json sph = {{"profile_error_over_u_ref", res.profile_error},
                         {"wall_stress_over_analytic", res.wall_stress_ratio},
                         {"bulk_shear_rate", res.bulk_shear_rate},

@@ -142,9 +142,8 @@ bool FluidRun::advance(long k) {
       // spread the sample budget over the samples still to come (as Simulation::advance)
       const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
       const long left = std::max(1L, (d_.steps - k) / every + 1);
-      const std::size_t want =
-          std::max<std::size_t>(1, (budget - std::min(budget, res.gap_samples.size())) /
-                                       static_cast<std::size_t>(left));
+      const std::size_t want = std::max<std::size_t>(
+          1, (budget - std::min(budget, res.gap_samples.size())) / static_cast<std::size_t>(left));
       rs_.gap_pairs_seen = collect_gap_samples(
           geo_, sp_, snl_->pairs(), *lub, std::max<std::size_t>(1, rs_.gap_pairs_seen / want),
           static_cast<std::size_t>(k / every), budget, res.gap_samples);
@@ -307,8 +306,10 @@ std::vector<Observable> FluidRun::observables() const {
     out.push_back({"min_gap", {q.min_gap}, {}, "a"});
     out.push_back({"phi_bulk", {q.phi_bulk}, {}, "1"});
     for (std::size_t c = 0; c < ff_.effects.size() && c < q.sigma_by_effect.size(); ++c)
-      out.push_back({"sigma_xz_" + std::string(ff_.effects[c]->type()), {q.sigma_by_effect[c]},
-                     {}, "F0/a^2"});
+      out.push_back({"sigma_xz_" + std::string(ff_.effects[c]->type()),
+                     {q.sigma_by_effect[c]},
+                     {},
+                     "F0/a^2"});
   }
   return out;
 }

@@ -187,9 +187,7 @@ class FluidRun final : public Run {
   // Run
   long planned_steps() const override { return d_.steps; }
   double time_step() const override { return d_.dt; }
-  const char* mode() const override {
-    return sp_.size() > 0 ? "sph_suspension" : "sph_fluid";
-  }
+  const char* mode() const override { return sp_.size() > 0 ? "sph_suspension" : "sph_fluid"; }
   std::string describe() const override { return describe_text(); }
   Box trajectory_box() const override;
   const Spheres* frame_spheres() const override { return sp_.size() > 0 ? &sp_ : nullptr; }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "boundary/sphere_lattice.hpp"
+#include "setup/build_spheres.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/sphere_files.hpp"
@@ -262,6 +263,5 @@ void FluidRun::carve(const Box& box) {
   t.bodies.resize(sp_.size());
   s_ = std::move(t);
 }
-
 
 }  // namespace sphlub

@@ -3,15 +3,15 @@
 #include "io/sphere_files.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
-#include "sim/summary.hpp"
 #include "io/output_files.hpp"
 #include "io/svg_plot.hpp"
+#include "sim/summary.hpp"
 
 namespace sphlub {
 
@@ -121,9 +121,8 @@ std::string describe_text(const Simulation& sim) {
 }
 
 std::string describe_json(const Simulation& sim) {
-  nlohmann::json j = {{"scene", sim.scene().name},
-                      {"title", sim.scene().title},
-                      {"mode", sim.mode()}};
+  nlohmann::json j = {
+      {"scene", sim.scene().name}, {"title", sim.scene().title}, {"mode", sim.mode()}};
   j.update(describe_object(sim.scene(), sections(sim), derived_rows(sim)));
   return j.dump(1);
 }
@@ -171,13 +170,12 @@ std::string forces_json(Simulation& sim) {
                      {"torque", vecs(fc.torque)},
                      {"stress", {vec(st.row(0)), vec(st.row(1)), vec(st.row(2))}}});
   }
-  const nlohmann::json j = {
-      {"scene", sim.scene().name},
-      {"n", s.size()},
-      {"units", {{"force", "F0"}, {"torque", "F0 a"}, {"stress", "F0/a^2"}}},
-      {"components", comps},
-      {"total", {{"force", vecs(ft)}, {"torque", vecs(tt)}}},
-      {"neighbor_pairs", sim.neighbor_list().pairs().size()}};
+  const nlohmann::json j = {{"scene", sim.scene().name},
+                            {"n", s.size()},
+                            {"units", {{"force", "F0"}, {"torque", "F0 a"}, {"stress", "F0/a^2"}}},
+                            {"components", comps},
+                            {"total", {{"force", vecs(ft)}, {"torque", vecs(tt)}}},
+                            {"neighbor_pairs", sim.neighbor_list().pairs().size()}};
   return j.dump() + "\n";
 }
 
@@ -259,26 +257,24 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
     by_effect[res.components[c]] = res.sigma_component[c];
     eta_by_effect[res.components[c]] = res.sigma_component[c] / (eta0 * res.gdot_eff);
     const Mat3& m = res.stress_component[c];
-    tensors[res.components[c]] = {{m(0, 0), m(0, 1), m(0, 2)},
-                                  {m(1, 0), m(1, 1), m(1, 2)},
-                                  {m(2, 0), m(2, 1), m(2, 2)}};
+    tensors[res.components[c]] = {
+        {m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
   }
   if (sim.scene().walls.enabled)
-    j["rheology"] = {
-        {"eta_r", res.eta_r},
-        {"eta_r_err", res.eta_r_err},
-        {"eta_r_definition", "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)"},
-        {"gdot_nominal", d.gdot},
-        {"gdot_star", d.gdot_star},
-        {"gdot_eff", res.gdot_eff},
-        {"gdot_eff_err", res.gdot_eff_err},
-        {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, eta0)},
-        {"phi", d.phi},
-        {"samples_averaged", res.samples_averaged},
-        {"transient_strain", sim.scene().run.transient_strain},
-        {"min_gap", res.min_gap},
-        {"sigma_xz_by_effect", by_effect},
-        {"eta_r_by_effect", eta_by_effect}};
+    j["rheology"] = {{"eta_r", res.eta_r},
+                     {"eta_r_err", res.eta_r_err},
+                     {"eta_r_definition", "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)"},
+                     {"gdot_nominal", d.gdot},
+                     {"gdot_star", d.gdot_star},
+                     {"gdot_eff", res.gdot_eff},
+                     {"gdot_eff_err", res.gdot_eff_err},
+                     {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, eta0)},
+                     {"phi", d.phi},
+                     {"samples_averaged", res.samples_averaged},
+                     {"transient_strain", sim.scene().run.transient_strain},
+                     {"min_gap", res.min_gap},
+                     {"sigma_xz_by_effect", by_effect},
+                     {"eta_r_by_effect", eta_by_effect}};
   j["integrator"] = {{"warnings", warnings_object(res.warnings)},
                      {"max_sweeps_used", res.max_sweeps_used},
                      {"max_substeps_used", res.max_substeps_used}};

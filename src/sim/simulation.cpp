@@ -1,15 +1,16 @@
 #include "sim/simulation.hpp"
 
-#include <limits>
 #include <fmt/format.h>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <ostream>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "effects/lubrication.hpp"
 #include "observables/statistics.hpp"
+#include "setup/build_spheres.hpp"
 #include "sim/report.hpp"
 #include "sim/run_length.hpp"
 
@@ -206,12 +207,11 @@ bool Simulation::advance(long k) {
 
 std::string Simulation::progress_status() const {
   const Sample* last = last_sample();
-  return fmt::format(
-      "strain {:.3f}  eta_r(now) {:.3f}  min gap {:.2e}", derived_.gdot * time_,
-      last && last->gdot_eff > 0
-          ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
-          : std::nan(""),
-      last ? last->min_gap : std::nan(""));
+  return fmt::format("strain {:.3f}  eta_r(now) {:.3f}  min gap {:.2e}", derived_.gdot * time_,
+                     last && last->gdot_eff > 0
+                         ? 1.0 + last->sigma_particles / (scene_.solvent.eta0 * last->gdot_eff)
+                         : std::nan(""),
+                     last ? last->min_gap : std::nan(""));
 }
 
 RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
@@ -221,8 +221,7 @@ RunResult Simulation::run(std::ostream* progress, RunObserver* observer) {
   RunResult out = rs_.res;
   out.interrupted = interrupted;
   out.steps_done = loop_steps();
-  finish_result(out,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  finish_result(out, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return out;
 }
 
@@ -245,8 +244,7 @@ std::vector<Observable> Simulation::observables() const {
   scalar("strain", s->strain, "1");
   scalar("sigma_xz_particles", s->sigma_particles, "F0/a^2");
   scalar("gdot_eff", s->gdot_eff, "F0/(eta0 a^2)");
-  scalar("eta_r", s->gdot_eff != 0.0 ? 1.0 + s->sigma_particles / (eta0 * s->gdot_eff) : 0.0,
-         "1");
+  scalar("eta_r", s->gdot_eff != 0.0 ? 1.0 + s->sigma_particles / (eta0 * s->gdot_eff) : 0.0, "1");
   scalar("min_gap", s->min_gap, "a");
   scalar("sweeps_per_step", s->sweeps, "1");
   scalar("substeps_per_step", s->substeps, "1");

@@ -111,7 +111,9 @@ class Simulation final : public Run {
   Integrator& integrator() { return integrator_; }
   const Integrator& integrator() const { return integrator_; }
   // The last sample taken by the run loop.
-  const Sample* last_sample() const { return rs_.res.series.empty() ? nullptr : &rs_.res.series.back(); }
+  const Sample* last_sample() const {
+    return rs_.res.series.empty() ? nullptr : &rs_.res.series.back();
+  }
 
   // Run
   long planned_steps() const override { return derived_.steps; }

@@ -6,7 +6,8 @@
 
 namespace sphlub {
 
-nlohmann::json describe_object(const Scene& sc, const ParamSections& secs, const DerivedRows& rows) {
+nlohmann::json describe_object(const Scene& sc, const ParamSections& secs,
+                               const DerivedRows& rows) {
   nlohmann::json sections = nlohmann::json::object();
   for (const auto& [name, params] : secs) {
     nlohmann::json s = nlohmann::json::object();
@@ -29,9 +30,8 @@ nlohmann::json warnings_object(const RunWarnings& w) {
           {"samples_gap_below_h_min", w.gap_below_floor}};
 }
 
-nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted,
-                            double wall_seconds, const ParticleCounts& counts,
-                            double particle_steps) {
+nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, double wall_seconds,
+                            const ParticleCounts& counts, double particle_steps) {
   // the rate of this process's steps (a restarted run timed only the steps after its checkpoint)
   const double rate = static_cast<double>(run.driven_steps()) / std::max(wall_seconds, 1e-9);
   nlohmann::json j;
@@ -39,14 +39,10 @@ nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted,
   j["sphlub_version"] = SPHLUB_VERSION;
   j["mode"] = run.mode();
   j["scene"] = {{"name", run.scene().name}, {"title", run.scene().title}};
-  j["run"] = {{"steps", run.planned_steps()},
-              {"steps_done", steps_done},
-              {"interrupted", interrupted},
-              {"time", run.time()},
-              {"dt", run.time_step()},
-              {"wall_seconds", wall_seconds},
-              {"steps_per_second", rate},
-              {"particle_steps_per_second", rate * particle_steps}};
+  j["run"] = {{"steps", run.planned_steps()}, {"steps_done", steps_done},
+              {"interrupted", interrupted},   {"time", run.time()},
+              {"dt", run.time_step()},        {"wall_seconds", wall_seconds},
+              {"steps_per_second", rate},     {"particle_steps_per_second", rate * particle_steps}};
   j["particles"] = {{"spheres", counts.spheres},
                     {"fluid", counts.fluid},
                     {"wall", counts.wall},

@@ -42,9 +42,8 @@ struct ParticleCounts {
 // The keys every mode fills the same way: schema, version, mode, scene, run, particles; the mode
 // adds rheology, integrator, its own section and describe. `particle_steps` counts the particles
 // a step moves (spheres in lubrication dynamics, every SPH particle in SPH runs).
-nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted,
-                            double wall_seconds, const ParticleCounts& counts,
-                            double particle_steps);
+nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, double wall_seconds,
+                            const ParticleCounts& counts, double particle_steps);
 
 // Writes `summary` to dir/summary.json (atomically).
 void write_summary(const std::string& dir, const nlohmann::json& summary);

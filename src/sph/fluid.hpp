@@ -73,9 +73,9 @@ struct FluidParams {
   double wall_z[2] = {0.0, 0.0};
   double wall_speed = 0.0;
   double beta_max = 1.5;
-  // the same cap on spheres (MCF mcf_colloid_dist_ratio_max 0.5); scenes default to no cap and
-  // a floor of dx/2 (FluidSceneParams)
-  double sphere_beta_max = 1.5;
+  // a cap on spheres (MCF's is 1.5: mcf_colloid_dist_ratio_max 0.5); the default is the
+  // scene's (FluidSceneParams): no cap, with the floor below set by the scene to dx/2
+  double sphere_beta_max = std::numeric_limits<double>::infinity();
   // floor of the fluid particle's distance d_fs to the sphere surface in beta = 1 + d_cs/d_fs
   // (0: none): bounds beta by 1 + shell/floor without the slip of the cap (ARCHITECTURE.md)
   double sphere_dfs_floor = 0.0;

@@ -1,4 +1,4 @@
-#include "io/packing.hpp"
+#include "setup/packing.hpp"
 
 #include <fmt/format.h>
 
