@@ -102,10 +102,12 @@ target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
   PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json sphlub_warnings sphlub_sanitizers)
 target_compile_definitions(sphlub_core PUBLIC SPHLUB_VERSION="${PROJECT_VERSION}")
-# OpenMP (the SPH fluid's pair passes, src/sph/fluid.hpp): PUBLIC, since the fluid is a header
-# template compiled into its users; without OpenMP the pragmas are ignored and it runs serially.
+# OpenMP (the SPH fluid's pair passes, src/sph/fluid.cpp, and the fluid neighbour list): PRIVATE,
+# the fluid's members are compiled in the library; a program that sets the thread count itself
+# (tests/test_sph.cpp, the SPH benchmarks) links OpenMP on its own. Without OpenMP the pragmas
+# are ignored and it runs serially.
 if(OpenMP_CXX_FOUND)
-  target_link_libraries(sphlub_core PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(sphlub_core PRIVATE OpenMP::OpenMP_CXX)
 endif()
 
 # Slow, obviously-correct oracles.

@@ -12,6 +12,9 @@ foreach(src ${SPHLUB_BENCH_SOURCES})
   if(name STREQUAL "bench_vs_lammps")
     target_link_libraries(${name} PRIVATE LAMMPS::lammps)
   endif()
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)  # the SPH benchmarks set threads
+  endif()
   # Smoke run so the benchmarks keep working (speed is never asserted).
   set(smoke_filter /1000/)
   if(name STREQUAL "bench_suspension")

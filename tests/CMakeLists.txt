@@ -13,6 +13,9 @@ foreach(src ${SPHLUB_TEST_SOURCES})
     GTest::gtest GTest::gtest_main sphlub_warnings sphlub_sanitizers)
   target_compile_definitions(${name} PRIVATE SPHLUB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPHLUB_BINARY="$<TARGET_FILE:sphlub>")
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)  # test_sph sets thread counts
+  endif()
   add_dependencies(${name} sphlub)
   if(name MATCHES "^test_crosscheck_(.*)$")
     set(code ${CMAKE_MATCH_1})

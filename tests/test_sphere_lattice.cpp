@@ -46,7 +46,9 @@ TEST(SphereLattice, ClassifiesAgainstBruteForce) {
       if (r <= a) {
         want = a - r < shell ? static_cast<int>(k) : SphereCarving::kRemoved;
         in_core = want == SphereCarving::kRemoved;
-        if (want >= 0) EXPECT_LT((c.offset[p] - b).norm(), 1e-14);
+        if (want >= 0) {
+          EXPECT_LT((c.offset[p] - b).norm(), 1e-14);
+        }
       } else if (r < a + gap && want == SphereCarving::kFluid) {
         want = SphereCarving::kRemoved;
       }

@@ -1,5 +1,7 @@
 #include "validation/case_util.hpp"
 
+#include <cmath>
+
 #include "validation/cases.hpp"
 
 namespace sphlub {
@@ -42,6 +44,14 @@ CaseResult costed(CaseResult c, double seconds, long particles, long steps) {
   c.particles = particles;
   c.steps = steps;
   return c;
+}
+
+double krieger_dougherty(double phi) {
+  return std::pow(1.0 - phi / 0.63, -2.5 * 0.63);
+}
+
+double zarraga_fit(double phi) {
+  return std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0);
 }
 
 }  // namespace sphlub

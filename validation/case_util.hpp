@@ -31,4 +31,10 @@ class ConstantForce final : public Effect {
 // Parses a scene written inline by a validation case (errors name the case).
 Scene inline_scene(const std::string& case_name, const std::string& toml);
 
+// The model curves of eta_r(phi) the suspension cases compare with (physics.md 4.3):
+// Krieger-Dougherty (1 - phi/phi_m)^(-[eta] phi_m) with [eta] = 2.5, phi_m = 0.63, and the fit of
+// Zarraga, Hill & Leighton (J. Rheol. 44, 185 (2000)), exp(-2.34 phi) (1 - phi/0.62)^-3.
+double krieger_dougherty(double phi);
+double zarraga_fit(double phi);
+
 }  // namespace sphlub

@@ -248,44 +248,23 @@ std::string cap_tag(double beta_max) {
 
 }  // namespace
 
-std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
-  const std::string name = "sph_couette";
-  const std::vector<double> times{0.05, 0.2, 1.0};  // viscous times L_z^2/nu; 1.0 is steady
+namespace {
+
+// The channel-flow cases' common loop: for both caps (none, MCF's 1.5) the scene at each
+// resolution (L_z/dx 10, 20, 40; quick: 20); `per_run(tag, beta_max, run, rows)` adds a run's
+// rows; then per pair of successive resolutions the observed order of the steady profile error
+// and what `per_pair(tag, coarse, fine, rows)` adds.
+template <class PerRun, class PerPair>
+std::vector<CaseResult> channel_case(const std::string& name, bool quick,
+                                     const std::vector<double>& times, PerRun per_run,
+                                     PerPair per_pair) {
   std::vector<CaseResult> rows;
   const std::vector<int> res = quick ? std::vector<int>{20} : std::vector<int>{10, 20, 40};
   for (const double beta_max : {kNoCap, 1.5}) {
     const std::string tag = cap_tag(beta_max);
     std::vector<FlowRun> runs;
-    for (int n : res) runs.push_back(run_flow("sph_couette", n, beta_max, times));
-    for (const FlowRun& r : runs) {
-      auto row = [&](const std::string& metric, double value, double ref, double tol,
-                     bool relative) {
-        return channel_row(name, tag, r, metric, value, ref, tol, relative,
-                           "plane Couette start-up, series solution "
-                           "(src/observables/analytic_flows.hpp); quintic r_c = 4 dx, Mach 0.1, "
-                           "Espanol-Revenga");
-      };
-      // against the no-slip solution: checked without the cap, and at the cap in the full run
-      // (where it misses; see above)
-      const bool noslip_checked = std::isinf(beta_max) || !quick;
-      for (std::size_t q = 0; q < times.size(); ++q) {
-        const std::string m = fmt::format("max |<v_x> - series| / V_w, t = {:g} L^2/nu", times[q]);
-        if (noslip_checked) rows.push_back(row(m, r.profile_err[q], 0.0, 0.03, false));
-      }
-      if (noslip_checked) {
-        rows.push_back(
-            row("steady profile error / V_w (t = L^2/nu)", r.profile_err.back(), 0.0, 0.01, false));
-        rows.push_back(
-            row("steady wall stress / (eta 2 V_w / L_z)", r.wall_stress_ratio, 1.0, 0.01, true));
-      }
-      rows.push_back(row("wall stress / (eta gdot_bulk), bulk = middle 60 %", r.bulk_stress_ratio,
-                         1.0, 0.01, true));
-      rows.push_back(with_cost(
-          report(name, fmt::format("{}, L_z/dx {}: slip length of the bulk line / dx", tag, r.n),
-                 r.slip_dx, 0.0, "(V_w - u_fit(L_z)) / gdot_bulk"),
-          r));
-      rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
-    }
+    for (int n : res) runs.push_back(run_flow(name, n, beta_max, times));
+    for (const FlowRun& r : runs) per_run(tag, beta_max, r, rows);
     for (std::size_t k = 1; k < runs.size(); ++k) {
       rows.push_back(
           report(name,
@@ -293,55 +272,84 @@ std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
                              runs[k - 1].n, runs[k].n),
                  observed_order(runs[k - 1].profile_err.back(), runs[k].profile_err.back()), 1.0,
                  "log2 of the error ratio at halved dx"));
-      rows.push_back(
-          report(name,
-                 fmt::format("{}: observed order of the wall-stress error, L_z/dx {} -> {}", tag,
-                             runs[k - 1].n, runs[k].n),
-                 observed_order(std::abs(runs[k - 1].wall_stress_ratio - 1.0),
-                                std::abs(runs[k].wall_stress_ratio - 1.0)),
-                 1.0, "log2 of the error ratio at halved dx"));
+      per_pair(tag, runs[k - 1], runs[k], rows);
     }
   }
   return rows;
 }
 
+}  // namespace
+
+std::vector<CaseResult> case_sph_couette(bool quick, const std::string&) {
+  const std::string name = "sph_couette";
+  const std::vector<double> times{0.05, 0.2, 1.0};  // viscous times L_z^2/nu; 1.0 is steady
+  auto per_run = [&](const std::string& tag, double beta_max, const FlowRun& r,
+                     std::vector<CaseResult>& rows) {
+    auto row = [&](const std::string& metric, double value, double ref, double tol, bool relative) {
+      return channel_row(name, tag, r, metric, value, ref, tol, relative,
+                         "plane Couette start-up, series solution "
+                         "(src/observables/analytic_flows.hpp); quintic r_c = 4 dx, Mach 0.1, "
+                         "Espanol-Revenga");
+    };
+    // against the no-slip solution: checked without the cap, and at the cap in the full run
+    // (where it misses; see above)
+    const bool noslip_checked = std::isinf(beta_max) || !quick;
+    for (std::size_t q = 0; q < times.size(); ++q) {
+      const std::string m = fmt::format("max |<v_x> - series| / V_w, t = {:g} L^2/nu", times[q]);
+      if (noslip_checked) rows.push_back(row(m, r.profile_err[q], 0.0, 0.03, false));
+    }
+    if (noslip_checked) {
+      rows.push_back(
+          row("steady profile error / V_w (t = L^2/nu)", r.profile_err.back(), 0.0, 0.01, false));
+      rows.push_back(
+          row("steady wall stress / (eta 2 V_w / L_z)", r.wall_stress_ratio, 1.0, 0.01, true));
+    }
+    rows.push_back(row("wall stress / (eta gdot_bulk), bulk = middle 60 %", r.bulk_stress_ratio,
+                       1.0, 0.01, true));
+    rows.push_back(with_cost(
+        report(name, fmt::format("{}, L_z/dx {}: slip length of the bulk line / dx", tag, r.n),
+               r.slip_dx, 0.0, "(V_w - u_fit(L_z)) / gdot_bulk"),
+        r));
+    rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
+  };
+  auto per_pair = [&](const std::string& tag, const FlowRun& coarse, const FlowRun& fine,
+                      std::vector<CaseResult>& rows) {
+    rows.push_back(
+        report(name,
+               fmt::format("{}: observed order of the wall-stress error, L_z/dx {} -> {}", tag,
+                           coarse.n, fine.n),
+               observed_order(std::abs(coarse.wall_stress_ratio - 1.0),
+                              std::abs(fine.wall_stress_ratio - 1.0)),
+               1.0, "log2 of the error ratio at halved dx"));
+  };
+  return channel_case(name, quick, times, per_run, per_pair);
+}
+
 std::vector<CaseResult> case_sph_poiseuille(bool quick, const std::string&) {
   const std::string name = "sph_poiseuille";
   const std::vector<double> times{1.0};  // L_z^2/nu; the series includes the e^-9.9 remainder
-  std::vector<CaseResult> rows;
-  const std::vector<int> res = quick ? std::vector<int>{20} : std::vector<int>{10, 20, 40};
-  for (const double beta_max : {kNoCap, 1.5}) {
-    const std::string tag = cap_tag(beta_max);
-    std::vector<FlowRun> runs;
-    for (int n : res) runs.push_back(run_flow("sph_poiseuille", n, beta_max, times));
-    for (const FlowRun& r : runs) {
-      auto row = [&](const std::string& metric, double value, double ref, double tol,
-                     bool relative) {
-        return channel_row(name, tag, r, metric, value, ref, tol, relative,
-                           "body-force-driven start-up, series solution "
-                           "(src/observables/analytic_flows.hpp); quintic r_c = 4 dx, Mach 0.1");
-      };
-      if (std::isinf(beta_max) || !quick) {
-        rows.push_back(
-            row("steady max |<v_x> - u| / u_centre", r.profile_err.back(), 0.0, 0.01, false));
-        rows.push_back(row("centre-line velocity / series (g L^2/(8 nu) when steady)",
-                           r.centre_ratio, 1.0, 0.01, true));
-      }
-      rows.push_back(row("fitted curvature of u = A + B z(L-z): B / (g/(2 nu))", r.curvature_ratio,
+  auto per_run = [&](const std::string& tag, double beta_max, const FlowRun& r,
+                     std::vector<CaseResult>& rows) {
+    auto row = [&](const std::string& metric, double value, double ref, double tol, bool relative) {
+      return channel_row(name, tag, r, metric, value, ref, tol, relative,
+                         "body-force-driven start-up, series solution "
+                         "(src/observables/analytic_flows.hpp); quintic r_c = 4 dx, Mach 0.1");
+    };
+    if (std::isinf(beta_max) || !quick) {
+      rows.push_back(
+          row("steady max |<v_x> - u| / u_centre", r.profile_err.back(), 0.0, 0.01, false));
+      rows.push_back(row("centre-line velocity / series (g L^2/(8 nu) when steady)", r.centre_ratio,
                          1.0, 0.01, true));
-      rows.push_back(
-          row("wall forces / body force (momentum balance)", r.force_balance, 1.0, 0.01, true));
-      rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
     }
-    for (std::size_t k = 1; k < runs.size(); ++k)
-      rows.push_back(
-          report(name,
-                 fmt::format("{}: observed order of the steady profile error, L_z/dx {} -> {}", tag,
-                             runs[k - 1].n, runs[k].n),
-                 observed_order(runs[k - 1].profile_err.back(), runs[k].profile_err.back()), 1.0,
-                 "log2 of the error ratio at halved dx"));
-  }
-  return rows;
+    rows.push_back(row("fitted curvature of u = A + B z(L-z): B / (g/(2 nu))", r.curvature_ratio,
+                       1.0, 0.01, true));
+    rows.push_back(
+        row("wall forces / body force (momentum balance)", r.force_balance, 1.0, 0.01, true));
+    rows.push_back(row("max |rho/rho_ref - 1|", r.density_dev, 0.0, 0.01, false));
+  };
+  auto no_more = [](const std::string&, const FlowRun&, const FlowRun&, std::vector<CaseResult>&) {
+  };
+  return channel_case(name, quick, times, per_run, no_more);
 }
 
 std::vector<CaseResult> case_sph_taylor_green(bool quick, const std::string&) {

@@ -21,6 +21,7 @@
 #include "sim/fluid_run.hpp"
 #include "sim/report.hpp"
 #include "sim/simulation.hpp"
+#include "validation/case_util.hpp"
 #include "validation/cases.hpp"
 
 namespace sphlub {
@@ -140,13 +141,6 @@ RunResult run_ld_beside(const std::string& name, const SphShear& spec, const std
   RunResult r = sim.run(nullptr);
   if (!out_dir.empty()) write_run_outputs(out_dir + "/" + name + "/ld_" + tag_of(spec), sim, r);
   return r;
-}
-
-double krieger_dougherty(double phi) {
-  return std::pow(1.0 - phi / 0.63, -2.5 * 0.63);
-}
-double zarraga_fit(double phi) {
-  return std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0);
 }
 
 std::string run_detail(const SphShear& s, const SphShearResult& x) {

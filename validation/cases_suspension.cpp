@@ -239,8 +239,8 @@ std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out
     s.strain = quick ? 1.5 : 5.0;
     s.transient = quick ? 0.5 : 1.0;
     const RunResult r = run_shear(name, s, out_dir, fmt::format("phi_{}", phi));
-    const double kdv = std::pow(1.0 - phi / 0.63, -2.5 * 0.63);
-    const double zv = std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0);
+    const double kdv = krieger_dougherty(phi);
+    const double zv = zarraga_fit(phi);
     rows.push_back(report(
         name,
         fmt::format("phi={}: eta_r {:.3f}+-{:.3f} / Krieger-Dougherty", phi, r.eta_r, r.eta_r_err),
@@ -255,9 +255,9 @@ std::vector<CaseResult> case_ld_viscosity_phi(bool quick, const std::string& out
   }
   for (double phi = 0.0; phi <= 0.5; phi += 0.01) {
     kd.x.push_back(phi);
-    kd.y.push_back(std::pow(1.0 - phi / 0.63, -2.5 * 0.63));
+    kd.y.push_back(krieger_dougherty(phi));
     zh.x.push_back(phi);
-    zh.y.push_back(std::exp(-2.34 * phi) * std::pow(1.0 - phi / 0.62, -3.0));
+    zh.y.push_back(zarraga_fit(phi));
   }
   bool mono = true;
   for (std::size_t k = 1; k < eta.size(); ++k) mono = mono && eta[k] > eta[k - 1];

@@ -12,6 +12,8 @@
 // slots after s), so each pair is tested once and lands in the row of its smaller slot. Every
 // candidate is written and the cursor advances on a hit only (no branch on the distance test).
 #include "neighbor/fluid_neighbors.hpp"
+
+#include "neighbor/box_check.hpp"
 #include "neighbor/verlet_list.hpp"
 
 #include <algorithm>
@@ -104,15 +106,7 @@ std::vector<Vec3> FluidNeighbors::build_positions() const {
 
 void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
   const double rc = cutoff_ + skin_;
-  for (int k = 0; k < 3; ++k) {
-    if (box.periodic[k] && !(box.length[k] >= 2.0 * rc)) {
-      std::ostringstream os;
-      os << "FluidNeighbors: periodic box length L_"
-         << "xyz"[k] << " = " << box.length[k] << " is below 2 (cutoff + skin) = " << 2.0 * rc
-         << "; the minimum image would miss pairs (enlarge the box or reduce cutoff/skin)";
-      throw std::invalid_argument(os.str());
-    }
-  }
+  require_min_image_range(box, rc, "FluidNeighbors");
   if (x.size() > static_cast<std::size_t>(kSlotMask)) {
     throw std::invalid_argument("FluidNeighbors: more than 2^26 particles");
   }

@@ -23,6 +23,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "neighbor/box_check.hpp"
+
 namespace sphlub {
 
 namespace {
@@ -133,15 +135,7 @@ bool VerletList::needs_rebuild(const Box& box, const std::vector<Vec3>& x) const
 void VerletList::build(const Box& box, const std::vector<Vec3>& x) {
   const double rc = cutoff_ + skin_;
   // Validate everything before touching the state, so a throw leaves the old list intact.
-  for (int k = 0; k < 3; ++k) {
-    if (box.periodic[k] && !(box.length[k] >= 2.0 * rc)) {
-      std::ostringstream os;
-      os << "VerletList: periodic box length L_"
-         << "xyz"[k] << " = " << box.length[k] << " is below 2 (cutoff + skin) = " << 2.0 * rc
-         << "; the minimum image would miss pairs (enlarge the box or reduce cutoff/skin)";
-      throw std::invalid_argument(os.str());
-    }
-  }
+  require_min_image_range(box, rc, "VerletList");
   if (x.size() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
     throw std::invalid_argument("VerletList: more spheres than a 32-bit IndexPair can address");
   }

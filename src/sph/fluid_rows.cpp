@@ -1,0 +1,188 @@
+// SphFluid's scalar pair loops (sph/fluid.hpp): the density pass for kernels without a SIMD form,
+// and the force pass of every pair that involves a rigid particle, where the boundary conditions
+// act: Morris's wall extrapolation with mirrored pressure and density, the sphere no-slip
+// extrapolation with its torque (FluidParams), and rigid-rigid pairs. Instantiated here for the
+// two built-in kernels; the rest of the class is in sph/fluid.cpp.
+#include "sph/fluid.hpp"
+
+namespace sphlub {
+
+template <class Kernel>
+void SphFluid<Kernel>::density_rows_scalar(int lo, int hi, double* b) const {
+  const double rc2 = k_.support() * k_.support();
+  const auto& off = nb_.offsets();
+  const auto& ent = nb_.entries();
+  const double* sh = nb_.shifts();
+  for (int q = lo; q < hi; ++q) {
+    const Packed& P = pk_[q];
+    double sum = 0.0;
+    for (std::int64_t k = off[q]; k < off[q + 1]; ++k) {
+      const int t = FluidNeighbors::slot(ent[k]);
+      const double* st = sh + 4 * FluidNeighbors::code(ent[k]);
+      const double* yt = pk_[t].y;
+      const double dx = P.y[0] - (yt[0] - st[0]), dy = P.y[1] - (yt[1] - st[1]),
+                   dz = P.y[2] - (yt[2] - st[2]);
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (!(r2 < rc2)) continue;
+      const double w = k_.w(std::sqrt(r2));
+      sum += w;
+      b[t] += w;
+    }
+    b[q] += sum;
+  }
+}
+
+template <class Kernel>
+void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b,
+                                         bool walls, double a_coef, double b_coef, Vec3& wf0,
+                                         Vec3& wf1, Vec3* torq) const {
+  const double rc2 = k_.support() * k_.support();
+  const auto& off = nb_.offsets();
+  const auto& ent = nb_.entries();
+  const double* sh = nb_.shifts();
+  Vec3* wf[2] = {&wf0, &wf1};
+  for (int q = lo; q < hi; ++q) {
+    const std::int64_t k0 = begin != nullptr ? begin[q] : off[q];
+    if (k0 == off[q + 1]) continue;
+    const Packed& P = pk_[q];
+    const int tq = walls ? type_[q] : -1;
+    const Vec3 yq(P.y[0], P.y[1], P.y[2]), vq(P.v[0], P.v[1], P.v[2]);
+    Vec3 sum = Vec3::Zero();
+    for (std::int64_t k = k0; k < off[q + 1]; ++k) {
+      const int t = FluidNeighbors::slot(ent[k]);
+      const int tt = walls ? type_[t] : -1;
+      // rigid pairs: walls with walls and a sphere with itself never interact; different
+      // spheres, and a sphere with a wall, as fluid particles (below)
+      if (tq >= 0 && tt >= 0 && ((tq < 2 && tt < 2) || tq == tt || !p_.rigid_pairs)) continue;
+      const Packed& T = pk_[t];
+      const double* st = sh + 4 * FluidNeighbors::code(ent[k]);
+      const Vec3 r = yq - Vec3(T.y[0] - st[0], T.y[1] - st[1], T.y[2] - st[2]);
+      const double r2 = r.squaredNorm();
+      if (!(r2 < rc2) || r2 == 0.0) continue;
+      const double fk = k_.f(std::sqrt(r2));
+      if ((tq < 0) != (tt < 0) && (tq >= 2 || tt >= 2)) {
+        // fluid particle f, boundary particle c of sphere k: Morris extrapolation with the
+        // sphere's surface velocity, mirrored pressure and density (FluidState)
+        const bool f_is_q = tq < 0;
+        const Packed& F = f_is_q ? P : T;
+        const Packed& C = f_is_q ? T : P;
+        const FluidBody& body = (*bodies_)[(f_is_q ? tt : tq) - 2];
+        const Vec3 rfc = f_is_q ? r : Vec3(-r);  // x_f - x_c
+        const Vec3 yf(F.y[0], F.y[1], F.y[2]), vf(F.v[0], F.v[1], F.v[2]);
+        const Vec3 xf = box_.min_image(yf - body.x);  // from the centre
+        const double rf = xf.norm(), dfs = rf - body.a;
+        Vec3 vfc;
+        if (dfs > 0.0) {
+          const Vec3 nrm = xf / rf;
+          const Vec3 xc = xf - rfc;  // c from the centre
+          const double dcs = body.a - xc.dot(nrm);
+          const double beta =
+              1.0 + std::min(std::max(dcs, 0.0) / std::max(dfs, p_.sphere_dfs_floor),
+                             p_.sphere_beta_max - 1.0);
+          if (p_.sphere_rigid_extrapolation) {
+            // extrapolate the deviation from the rigid-body motion u_r(x) = V + W x (x - X):
+            // v_c = u_r(x_c) - corr (v_f - u_r(x_f)), so v_fc = beta (v_f - u_r(x_f)) + W x r_fc
+            vfc = beta * (vf - body.surface_velocity(xf)) + body.w.cross(rfc);
+          } else {
+            vfc = beta * (vf - body.surface_velocity(body.a * nrm));
+          }
+        } else {
+          vfc = vf - Vec3(C.v[0], C.v[1], C.v[2]);
+        }
+        const double w = fk * F.inv_d * F.inv_d;
+        const Vec3 f =
+            2.0 * F.pd2 * fk * rfc - w * (a_coef * vfc + (b_coef * rfc.dot(vfc) / r2) * rfc);
+        // the pair's momentum crosses the surface at x_s = X + a n: its torque on the sphere
+        // is a n x (-f) (not (x_c - X) x (-f): SPH viscous pair forces are not central, and
+        // with r_c ~ a the boundary particles' lever arms would miss ~40 % of a spinning
+        // sphere's torque; ARCHITECTURE.md "sphere torque")
+        const Vec3 arm = dfs > 0.0 ? Vec3((body.a / rf) * xf) : Vec3(xf - rfc);
+        if (p_.sphere_rigid_extrapolation && dfs > 0.0) {
+          // the torque from the deviation part only: the rigid-rotation part W x r_fc of
+          // v_fc carries no stress (a co-rotating fluid exerts none), but pair by pair it is
+          // not central, and summed over the boundary half of a fluid particle's support it
+          // would give a spinning sphere a spurious torque of O(1) (0.57 of 8 pi eta a^3 W
+          // instead of 0.98 at a/dx = 4, no cap; ARCHITECTURE.md "sphere torque")
+          const Vec3 wr = body.w.cross(rfc);
+          const Vec3 f_rigid = -w * (a_coef * wr + (b_coef * rfc.dot(wr) / r2) * rfc);
+          torq[(f_is_q ? tt : tq) - 2] -= arm.cross(f - f_rigid);
+        } else {
+          torq[(f_is_q ? tt : tq) - 2] -= arm.cross(f);
+        }
+        // f acts on the fluid particle, -f on the boundary particle
+        if (f_is_q) {
+          sum += f;
+          double* bt = b + 4 * static_cast<std::size_t>(t);
+          bt[0] -= f[0];
+          bt[1] -= f[1];
+          bt[2] -= f[2];
+        } else {
+          sum -= f;
+          double* bt = b + 4 * static_cast<std::size_t>(t);
+          bt[0] += f[0];
+          bt[1] += f[1];
+          bt[2] += f[2];
+        }
+        continue;
+      }
+      if ((tq < 0) != (tt < 0)) {
+        // fluid particle a, wall particle B: mirrored pressure and density, extrapolated
+        // velocity (Morris, Fox & Zhu 1997)
+        const bool a_is_q = tq < 0;
+        const Packed& A = a_is_q ? P : T;
+        const Packed& B = a_is_q ? T : P;
+        const int side = a_is_q ? tt : tq;
+        const Vec3 rab = a_is_q ? r : Vec3(-r);  // x_a - x_B
+        const Vec3 vw(side == 0 ? -p_.wall_speed : p_.wall_speed, 0.0, 0.0);
+        const double sa = std::abs(A.y[2] - p_.wall_z[side]);
+        const double sB = std::abs(B.y[2] - p_.wall_z[side]);
+        const double beta = std::min(p_.beta_max, 1.0 + sB / std::max(sa, 1e-12 * k_.h()));
+        const Vec3 vab = beta * (Vec3(A.v[0], A.v[1], A.v[2]) - vw);
+        const double w = fk * A.inv_d * A.inv_d;
+        const Vec3 f =
+            2.0 * A.pd2 * fk * rab - w * (a_coef * vab + (b_coef * rab.dot(vab) / r2) * rab);
+        if (a_is_q) {
+          sum += f;
+        } else {
+          double* bt = b + 4 * static_cast<std::size_t>(t);
+          bt[0] += f[0];
+          bt[1] += f[1];
+          bt[2] += f[2];
+        }
+        *wf[side] -= f;
+        continue;
+      }
+      const Vec3 v = vq - Vec3(T.v[0], T.v[1], T.v[2]);
+      const double w = fk * P.inv_d * T.inv_d;
+      const Vec3 f = (P.pd2 + T.pd2) * fk * r - w * (a_coef * v + (b_coef * r.dot(v) / r2) * r);
+      sum += f;
+      double* bt = b + 4 * static_cast<std::size_t>(t);
+      bt[0] -= f[0];
+      bt[1] -= f[1];
+      bt[2] -= f[2];
+      // a sphere's boundary particle with a wall particle: the wall takes its share
+      if (tq == 0 || tq == 1) *wf[tq] += f;
+      if (tt == 0 || tt == 1) *wf[tt] -= f;
+      // boundary particles of two spheres, or of a sphere and a wall: torques about the
+      // centres at the particles
+      if (tq >= 2) torq[tq - 2] += box_.min_image(yq - (*bodies_)[tq - 2].x).cross(f);
+      if (tt >= 2)
+        torq[tt - 2] -=
+            box_.min_image(Vec3(T.y[0], T.y[1], T.y[2]) - (*bodies_)[tt - 2].x).cross(f);
+    }
+    double* bq = b + 4 * static_cast<std::size_t>(q);
+    bq[0] += sum[0];
+    bq[1] += sum[1];
+    bq[2] += sum[2];
+  }
+}
+
+template void SphFluid<QuinticSpline>::density_rows_scalar(int, int, double*) const;
+template void SphFluid<WendlandC2>::density_rows_scalar(int, int, double*) const;
+template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, const std::int64_t*, double*,
+                                                         bool, double, double, Vec3&, Vec3&,
+                                                         Vec3*) const;
+template void SphFluid<WendlandC2>::force_rows_scalar(int, int, const std::int64_t*, double*, bool,
+                                                      double, double, Vec3&, Vec3&, Vec3*) const;
+
+}  // namespace sphlub
