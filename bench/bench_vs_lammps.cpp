@@ -29,8 +29,8 @@
 
 #include "core/constants.hpp"
 #include "io/scene.hpp"
-#include "setup/build_spheres.hpp"
 #include "reference/drivers/lammps_session.hpp"
+#include "setup/build_spheres.hpp"
 #include "sim/simulation.hpp"
 
 namespace {

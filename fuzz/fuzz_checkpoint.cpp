@@ -1,8 +1,8 @@
 // libFuzzer target: the checkpoint reader, restart_run(path) (src/sim/checkpoint.cpp): it opens
 // the HDF5 file, parses the stored scene, builds the run of its mode (Simulation, or FluidRun for
-// an SPH scene) and loads its state (spheres, particles, the run loop's sums). The input is written to a
-// scratch file and loaded. The seeds in corpus/checkpoint/ are checkpoints written by
-// `sphlub run ld_thinning --checkpoint-every N --stop-after N`.
+// an SPH scene) and loads its state (spheres, particles, the run loop's sums). The input is written
+// to a scratch file and loaded. The seeds in corpus/checkpoint/ are checkpoints written by `sphlub
+// run ld_thinning --checkpoint-every N --stop-after N`.
 //
 // The HDF5 library itself is not instrumented (Debian's build): crashes inside it show up, but
 // coverage feedback comes from sphlub's code only. Beyond the exception policy

@@ -18,10 +18,10 @@
 
 #include "core/error.hpp"
 #include "io/output_files.hpp"
-#include "setup/packing.hpp"
 #include "io/scene.hpp"
-#include "setup/build_spheres.hpp"
 #include "io/sphere_files.hpp"
+#include "setup/build_spheres.hpp"
+#include "setup/packing.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/simulation.hpp"

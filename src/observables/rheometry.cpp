@@ -1,8 +1,10 @@
 #include "observables/rheometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "core/constants.hpp"
 #include "observables/statistics.hpp"
 
 namespace sphlub {
@@ -51,6 +53,19 @@ std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,
     out.push_back({h, std::abs(n.dot(v)), lub.gap_shear_rate(h, ai * aj / (ai + aj), n, v)});
   }
   return in_range;
+}
+
+double bulk_volume_fraction(const Geometry& geo, const Spheres& s, double bulk_margin) {
+  const double lz = geo.box.length.z();
+  const double area = geo.box.length.x() * geo.box.length.y();
+  const double z0 = bulk_margin * lz, z1 = (1.0 - bulk_margin) * lz;
+  double vol = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double a = s.radius[k], zc = s.x[k].z();
+    const double u0 = std::max(z0 - zc, -a), u1 = std::min(z1 - zc, a);
+    if (u1 > u0) vol += kPi * (a * a * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
+  }
+  return vol / (area * (z1 - z0));
 }
 
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) {

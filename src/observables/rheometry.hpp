@@ -40,6 +40,10 @@ std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,
                                 std::size_t stride, std::size_t offset, std::size_t max_total,
                                 std::vector<GapSample>& out);
 
+// The spheres' volume fraction in the bulk slab bulk_margin L_z < z < (1 - bulk_margin) L_z
+// (each sphere clipped to the slab: pi (a^2 u - u^3/3) between its clipped ends).
+double bulk_volume_fraction(const Geometry& geo, const Spheres& s, double bulk_margin);
+
 // Smallest surface gap over the given pairs (and the walls, if any).
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs);
 

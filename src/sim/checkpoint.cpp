@@ -276,6 +276,16 @@ namespace {
 // counters must agree with each other, before a run continues from it.
 }  // namespace
 
+long read_sweep_count(const h5::File& f, const std::string& path, const IntegratorParams& ip) {
+  const double sweeps = f.read_attr_double("/clock", "sweep_count");
+  if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(ip.max_sweeps) &&
+        sweeps == std::floor(sweeps)))
+    throw InputError(path, "/clock/sweep_count",
+                     fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
+                                 format_number(sweeps), ip.max_sweeps));
+  return static_cast<long>(sweeps);
+}
+
 void check_spheres(const std::string& path, const Scene& sc, const Spheres& s, double rho) {
   const Geometry geo = sc.geometry();
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -333,13 +343,7 @@ void Simulation::load(const h5::File& f) {
   spheres_ = std::move(spheres);
   nl_.update(geo_.box, spheres_.x, true);
   evaluate();
-  const double sweeps = f.read_attr_double("/clock", "sweep_count");
-  if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(scene_.integrator.max_sweeps) &&
-        sweeps == std::floor(sweeps)))
-    throw InputError(path, "/clock/sweep_count",
-                     fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
-                                 format_number(sweeps), scene_.integrator.max_sweeps));
-  integrator_.set_sweep_count(static_cast<long>(sweeps));
+  integrator_.set_sweep_count(read_sweep_count(f, path, scene_.integrator));
   bool started = false;
   long k = 0;
   read_run_state(f, rs_, started, k);

@@ -34,5 +34,7 @@ std::unique_ptr<Simulation> restart_from_checkpoint(const std::string& path);
 void write_spheres(h5::File& f, const Spheres& s);
 Spheres read_spheres(const h5::File& f);
 void check_spheres(const std::string& path, const Scene& sc, const Spheres& s, double density);
+// The integrator's adaptive sweep count under /clock (InputError outside [1, max_sweeps]).
+long read_sweep_count(const h5::File& f, const std::string& path, const IntegratorParams& ip);
 
 }  // namespace sphlub

@@ -208,13 +208,7 @@ void FluidRun::load(const h5::File& f) {
   if (sp_.size() > 0 && snl_) {
     snl_->update(geo_.box, sp_.x, true);
     Integrator::evaluate_all(geo_, sp_, ff_, snl_->pairs());
-    const double sweeps = f.read_attr_double("/clock", "sweep_count");
-    if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(scene_.integrator.max_sweeps) &&
-          sweeps == std::floor(sweeps)))
-      throw InputError(path, "/clock/sweep_count",
-                       fmt::format("{} is outside [1, integrator.max_sweeps = {}]",
-                                   format_number(sweeps), scene_.integrator.max_sweeps));
-    integ_->set_sweep_count(static_cast<long>(sweeps));
+    integ_->set_sweep_count(read_sweep_count(f, path, scene_.integrator));
   }
 
   // the run loop's state

@@ -123,7 +123,7 @@ FluidSample FluidRun::sample() const {
       for (const ForceComponent& c : ff_.components) {
         q.sigma_effects[0] += c.wall_force[0].x() / area;
         q.sigma_effects[1] -= c.wall_force[1].x() / area;
-        q.sigma_by_effect.push_back(0.5 * (c.wall_force[0].x() - c.wall_force[1].x()) / area);
+        q.sigma_by_effect.push_back(wall_shear_stress(geo_, c));
         q.virial_xz_by_effect.push_back(c.stress(area * scene_.box.length.z())(0, 2));
       }
       // the fluid's bulk shear rate (physics.md 2.7): v_x(z) of the fluid particles farther than
@@ -141,29 +141,14 @@ FluidSample FluidRun::sample() const {
         n += 1.0;
       }
       q.gdot_eff = n > 1.0 ? (szv - sz * sv / n) / (szz - sz * sz / n) : kNaN;
-      // sphere volume inside the slab [z0, z1]: pi (a^2 u - u^3/3) between the clipped ends
-      const double z0 = mg * lz, z1 = (1.0 - mg) * lz;
-      double vol = 0.0;
-      for (std::size_t k = 0; k < sp_.size(); ++k) {
-        const double a = sp_.radius[k], zc = sp_.x[k].z();
-        const double u0 = std::max(z0 - zc, -a), u1 = std::min(z1 - zc, a);
-        if (u1 > u0) vol += kPi * (a * a * (u1 - u0) - (u1 * u1 * u1 - u0 * u0 * u0) / 3.0);
-      }
-      q.phi_bulk = vol / (area * (z1 - z0));
+      q.phi_bulk = bulk_volume_fraction(geo_, sp_, mg);
       const double sigma =
           0.5 * (q.sigma[0] + q.sigma_effects[0] + q.sigma[1] + q.sigma_effects[1]);
       q.eta_r = sigma / (d_.eta * q.gdot_eff);
     }
   }
   if (sp_.size() > 0) {
-    q.min_gap = std::numeric_limits<double>::infinity();
-    for (const IndexPair& p : snl_->pairs())
-      q.min_gap = std::min(q.min_gap, (geo_.box.min_image(sp_.x[p.i] - sp_.x[p.j])).norm() -
-                                          sp_.radius[p.i] - sp_.radius[p.j]);
-    if (scene_.walls.enabled)
-      for (std::size_t k = 0; k < sp_.size(); ++k)
-        q.min_gap = std::min({q.min_gap, geo_.wall_gap(sp_.x[k], sp_.radius[k], 0),
-                              geo_.wall_gap(sp_.x[k], sp_.radius[k], 1)});
+    q.min_gap = min_surface_gap(geo_, sp_, snl_->pairs());
   }
   return q;
 }

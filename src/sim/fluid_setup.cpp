@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "boundary/sphere_lattice.hpp"
-#include "setup/build_spheres.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "io/sphere_files.hpp"
+#include "setup/build_spheres.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/fluid_solver.hpp"
 #include "sim/run_length.hpp"

@@ -4,28 +4,15 @@ Usage: /usr/bin/python3 check_h5md.py RUN_DIR
 The run folder must hold trajectory.h5, scene.toml and spheres_final.csv (sphlub run writes them).
 Exit code 0 if every check passes; the failures are listed otherwise.
 """
-import csv
 import os
 import sys
 
 import h5py
 import numpy as np
 
-failures = []
+from h5md_common import check, report, spheres_final, timed  # noqa: E402
 
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
-def series(group, name):
-    """Every H5MD time-dependent element has step, time, value of equal length."""
-    g = group[name]
-    n = len(g["value"])
-    check(len(g["step"]) == n and len(g["time"]) == n, f"{g.name}: step/time/value lengths differ")
-    check(np.all(np.diff(g["step"][:]) > 0), f"{g.name}: steps not increasing")
-    return g
+series = timed
 
 
 def main(run_dir):
@@ -66,10 +53,7 @@ def main(run_dir):
             check(np.all(sp["image"]["value"][:, :, k] == 0), f"image counted along bounded {k}")
 
     # the last frame is the final state the run wrote as CSV (17 significant digits)
-    with open(os.path.join(run_dir, "spheres_final.csv")) as fh:
-        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
-    header, data = rows[0], np.array(rows[1:], dtype=float)
-    cols = {name: i for i, name in enumerate(header)}
+    cols, data = spheres_final(run_dir)
     xyz = data[:, [cols["x"], cols["y"], cols["z"]]]
     check(np.array_equal(xyz, x), "last frame positions differ from spheres_final.csv")
     check(np.array_equal(data[:, cols["radius"]], sp["radius"][:]), "radii differ")
@@ -90,9 +74,7 @@ def main(run_dir):
     check("sphlub_version" in f["parameters"].attrs, "parameters lack the sphlub version")
 
     print(f"{n_frames} frames of {n} spheres, {len(obs)} observables, boundary {boundary}")
-    for m in failures:
-        print("FAIL:", m)
-    return 1 if failures else 0
+    return report()
 
 
 if __name__ == "__main__":

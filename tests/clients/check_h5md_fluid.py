@@ -12,23 +12,7 @@ import sys
 import h5py
 import numpy as np
 
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
-def timed(group, name, n_frames=None):
-    """An H5MD time-dependent element: step, time and value of one length, steps increasing."""
-    g = group[name]
-    n = len(g["value"])
-    check(len(g["step"]) == n and len(g["time"]) == n, f"{g.name}: step/time/value lengths differ")
-    check(np.all(np.diff(g["step"][:]) > 0), f"{g.name}: steps not increasing")
-    if n_frames is not None:
-        check(n == n_frames, f"{g.name}: {n} entries, expected {n_frames}")
-    return g
+from h5md_common import check, report, timed  # noqa: E402
 
 
 def main(run_dir, expected_steps=None):
@@ -125,9 +109,7 @@ def main(run_dir, expected_steps=None):
 
     print(f"{n_frames} frames (steps {list(steps)}) of {n} particles ({counts[0]} fluid, "
           f"{counts[1]} + {counts[2]} wall); max |rho/rho_ref - 1| = {np.max(dev):.2e}")
-    for m in failures:
-        print("FAIL:", m)
-    return 1 if failures else 0
+    return report()
 
 
 if __name__ == "__main__":

@@ -17,7 +17,6 @@ EXPECTED_STEPS, if given, is a comma-separated list of the frame steps. Checks:
   last frame's spheres are spheres_final.csv.
 Exit code 0 if every check passes.
 """
-import csv
 import json
 import os
 import sys
@@ -25,21 +24,7 @@ import sys
 import h5py
 import numpy as np
 
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-
-
-def timed(group, name):
-    """An H5MD time-dependent element: step, time and value of one length, steps increasing."""
-    g = group[name]
-    n = len(g["value"])
-    check(len(g["step"]) == n and len(g["time"]) == n, f"{g.name}: step/time/value lengths differ")
-    check(np.all(np.diff(g["step"][:]) > 0), f"{g.name}: steps not strictly increasing")
-    return g
+from h5md_common import check, report, spheres_final, timed
 
 
 def main(run_dir, expected_steps=None):
@@ -103,10 +88,7 @@ def main(run_dir, expected_steps=None):
         check(np.array_equal(g["step"][:], steps), f"observable {name} steps are not the frames'")
     check(summary["mode"] == "sph_suspension", f"summary.json mode {summary['mode']}")
 
-    with open(os.path.join(run_dir, "spheres_final.csv")) as fh:
-        rows = [r for r in csv.reader(line for line in fh if not line.startswith("#"))]
-    header, data = rows[0], np.array(rows[1:], dtype=float)
-    cols = {name: i for i, name in enumerate(header)}
+    cols, data = spheres_final(run_dir)
     xyz = data[:, [cols["x"], cols["y"], cols["z"]]]
     check(np.array_equal(xyz, pos["value"][-1]), "last frame's spheres differ from spheres_final.csv")
 
@@ -114,9 +96,7 @@ def main(run_dir, expected_steps=None):
           f"({got['fluid']} fluid, {got['bottom']} + {got['top']} wall, {got['boundary']} sphere "
           f"boundary); boundary particles within {worst_r:.3f} radii of a centre, rigid to "
           f"{worst_v:.1e}")
-    for m in failures:
-        print("FAIL:", m)
-    return 1 if failures else 0
+    return report()
 
 
 if __name__ == "__main__":
