@@ -2,7 +2,7 @@
 #   fuzz_scene        parse_scene(text, name, dir, overrides): TOML text + `--set` strings
 #   fuzz_sphere_csv   read_sphere_csv(path)
 #   fuzz_lammps_data  read_lammps_data(path)
-#   fuzz_checkpoint   restart_from_checkpoint(path) (HDF5)
+#   fuzz_checkpoint   restart_run(path) (HDF5, either mode)
 # The library they link is instrumented by the top-level SPHLUB_FUZZ block (coverage, ASan,
 # UBSan). Seeds are in corpus/<target>/, dictionaries in <target>.dict. Each target is also a
 # ctest test (label `fuzz`) that fuzzes for SPHLUB_FUZZ_SECONDS and fails on any finding; new

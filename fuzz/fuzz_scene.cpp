@@ -8,7 +8,7 @@
 // Besides the exception policy of fuzz_common.hpp, one property is checked (on unless
 // SPHLUB_FUZZ_ROUNDTRIP=0): a scene that parses must parse again from its own source_text (the
 // document after the overrides, as written into checkpoints and read back by
-// restart_from_checkpoint) and give the same source_text.
+// restart_run) and give the same source_text.
 //
 // Known and skipped (SPHLUB_FUZZ_SKIP_KNOWN=0 turns the skip off): toml++ 3.3.0 (Debian 12)
 // asks is_non_ascii_horizontal_whitespace() about the character after a value or key, and for a

@@ -165,6 +165,15 @@ TEST_F(SphereFiles, CsvErrors) {
       const std::string r = write("f.csv", hdr + "1,2," + bad + ",0.5,0,0,0,0,0,0\n");
       expect_input_error([&] { read_sphere_csv(r); }, r, "line 2, column z", "not finite");
     }
+    // an underflow is the nearest double (0 here), not "not finite" (issue 18): accepted as a
+    // coordinate, refused as a radius by the radius check
+    const std::string u = write("u.csv", hdr + "1,2,1e-400,0.5,0,0,0,0,0,-1e-400\n");
+    const LoadedSpheres lu = read_sphere_csv(u);
+    ASSERT_EQ(lu.x.size(), 1u);
+    EXPECT_EQ(lu.x[0].z(), 0.0);
+    EXPECT_EQ(lu.omega[0].z(), 0.0);
+    const std::string ur = write("ur.csv", hdr + "1,2,3,1e-400,0,0,0,0,0,0\n");
+    expect_input_error([&] { read_sphere_csv(ur); }, ur, "line 2, column radius", "radius > 0");
   }
   // radius <= 0.
   for (const char* bad : {"0", "-1", "-0"}) {

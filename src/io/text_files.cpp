@@ -5,11 +5,13 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 #include "core/error.hpp"
@@ -57,9 +59,13 @@ std::optional<double> parse_double(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   double v = 0.0;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  // Out-of-range (e.g. 1e999) is a non-finite value for our purpose.
-  if (ec == std::errc::result_out_of_range && p == s.data() + s.size())
-    return std::numeric_limits<double>::infinity();
+  // Out of range: from_chars leaves v as it was, so strtod (in the "C" locale a program starts
+  // in) tells an overflow (1e999: +-HUGE_VAL, non-finite for our purpose) from an underflow
+  // (1e-400: 0 or a subnormal, the nearest double).
+  if (ec == std::errc::result_out_of_range && p == s.data() + s.size()) {
+    const double w = std::strtod(std::string(s).c_str(), nullptr);
+    return std::abs(w) >= 1.0 ? std::copysign(std::numeric_limits<double>::infinity(), w) : w;
+  }
   if (ec != std::errc() || p != s.data() + s.size() || s.empty()) return std::nullopt;
   return v;
 }

@@ -20,7 +20,8 @@ std::string_view trim(std::string_view s);
 std::vector<std::string_view> split(std::string_view s, char sep);
 std::vector<std::string_view> split_ws(std::string_view s);
 // A whole token as a number (locale-independent, correctly rounded; a leading '+' accepted;
-// out of range = infinity), or nullopt.
+// beyond the largest double = +-infinity, below the smallest = 0 or the subnormal strtod
+// gives), or nullopt.
 std::optional<double> parse_double(std::string_view s);
 std::optional<std::int64_t> parse_int(std::string_view s);
 // All lines of a file; a directory or an unreadable file is an InputError naming it.

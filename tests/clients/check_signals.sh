@@ -61,7 +61,10 @@ SPH_ARGS=(run sph_suspension --set "box.length=[7.0, 7.0, 7.0]" --set spheres.ph
           --set spheres.min_gap=0.1 --set run.strain=20 --set output.trajectory_every=10 --quiet)
 "$SPHLUB" "${SPH_ARGS[@]}" --checkpoint-every 25 --out "$WORK/sph" > "$WORK/sph.out" 2>&1 &
 pid=$!
-sleep 4
+# the set-up (lattice, carving) takes seconds on a loaded machine: trajectory.h5 appears just
+# before the signal handlers are installed, so wait for it, then let the run step a while
+for _ in $(seq 600); do [ -e "$WORK/sph/trajectory.h5" ] && break; sleep 0.1; done
+sleep 2
 kill -TERM $pid
 wait $pid
 rc=$?
