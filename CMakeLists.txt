@@ -92,12 +92,6 @@ add_custom_command(OUTPUT ${SPHLUB_PLOT_EMBEDDED}
   COMMENT "Embedding scripts/plot_run.py")
 add_library(sphlub_core STATIC ${SPHLUB_CORE_SOURCES} ${SPHLUB_EMBEDDED} ${SPHLUB_PLOT_EMBEDDED})
 add_library(sphlub::core ALIAS sphlub_core)
-if(SPHLUB_FUZZ)
-  # clang ignores `#pragma GCC target("avx2,fma")`, under which fluid_pairs.cpp compiles its AVX2
-  # copy of the SPH pair passes, and then refuses the AVX2 intrinsics: give that file AVX2 and FMA
-  # outright. The fuzz targets never run the SPH fluid, so this binary's CPU needs are unchanged.
-  set_source_files_properties(src/sph/fluid_pairs.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-endif()
 target_include_directories(sphlub_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sphlub_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt
   PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json sphlub_warnings sphlub_sanitizers)

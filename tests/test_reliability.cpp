@@ -568,12 +568,14 @@ TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
   // fuzz/ (scripts/fuzz.sh) found these: array shapes beyond the stored data (std::bad_alloc,
   // std::length_error, exit 1) and attributes or strings of more than one element read into
   // one (stack and heap buffer overflows, exit 139). Each must now be a plain input error.
+  // hdf5_metadata_huge_alloc.h5 (2026-12-23): corrupt metadata on which libhdf5 itself asks for
+  // 1.8e19 bytes (H5C_protect; an ASan abort in the fuzz build); in a normal build the malloc
+  // fails inside HDF5 and the open is refused.
   const fs::path dir = fs::path(SPHLUB_SOURCE_DIR) / "tests/data/bad_checkpoints";
   int n = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     ++n;
-    EXPECT_THROW(restart_from_checkpoint(entry.path().string()), InputError)
-        << entry.path().filename();
+    EXPECT_THROW(restart_run(entry.path().string()), InputError) << entry.path().filename();
   }
-  EXPECT_EQ(n, 6);
+  EXPECT_EQ(n, 7);
 }

@@ -1,6 +1,7 @@
 // SIMD pair passes of the SPH fluid (fluid_pairs.hpp). The pass bodies (fluid_pairs_impl.inc) are
 // compiled twice: with the baseline instruction set (SSE2 on x86-64: 2 lanes) and, in a region
-// with `#pragma GCC target("avx2,fma")`, with 4 lanes; the AVX2 copy is used when the CPU has
+// with `#pragma GCC target("avx2,fma")` (clang: the same target attribute on each function), with
+// 4 lanes; the AVX2 copy is used when the CPU has
 // both. GCC contracts a*b+c into FMA where the target has it, so the two copies round
 // differently (both within round-off of the formulas); the choice is fixed per process, so
 // results repeat bit for bit run to run, and all thread counts use the same arithmetic.
@@ -75,8 +76,14 @@ inline void scatter_sub(double* const dst[2], vd FX, vd FY, vd FZ) {
 #include "sph/fluid_pairs_impl.inc"
 }  // namespace sse2
 
+// GCC: a target region; clang ignores `#pragma GCC target`, so it gets the same attribute on every
+// function of the region (the AVX2 intrinsics are allowed only in functions with that target)
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#endif
 namespace avx2 {
 constexpr int kW = 4;
 typedef double vd __attribute__((vector_size(32)));
@@ -125,7 +132,11 @@ inline void scatter_sub(double* const dst[4], vd FX, vd FY, vd FZ) {
 }
 #include "sph/fluid_pairs_impl.inc"
 }  // namespace avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 namespace {
 bool pick_avx2() {
