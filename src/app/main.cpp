@@ -155,25 +155,21 @@ int cmd_run(const RunOptions& o) {
   std::ostream* out = progress ? &std::cerr : nullptr;
   bool interrupted = false;
   long steps_done = 0;
-  if (sim) {
-    const RunResult res = sim->run(out, &observers);
+  // after the mode's run, what every mode does: default signal handling again, the checkpoint of a
+  // stopped run, the outputs and the printed result
+  auto finish = [&](auto& mode, const auto& res, auto&& write_outputs, auto&& print_result) {
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (res.interrupted) write_checkpoint(ckpt.path(), *run);
-    write_run_outputs(o.out_dir, *sim, res);
-    print_ld_result(*sim, res, o, traj != nullptr);
+    write_outputs(o.out_dir, mode, res);
+    print_result(mode, res, o, traj != nullptr);
     interrupted = res.interrupted;
     steps_done = res.steps_done;
-  } else {
-    const FluidRunResult res = fluid->run(out, &observers);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (res.interrupted) write_checkpoint(ckpt.path(), *run);
-    write_fluid_outputs(o.out_dir, *fluid, res);
-    print_fluid_result(*fluid, res, o, traj != nullptr);
-    interrupted = res.interrupted;
-    steps_done = res.steps_done;
-  }
+  };
+  if (sim)
+    finish(*sim, sim->run(out, &observers), write_run_outputs, print_ld_result);
+  else
+    finish(*fluid, fluid->run(out, &observers), write_fluid_outputs, print_fluid_result);
   if (traj && traj->continued())
     std::cout << fmt::format("trajectory.h5 continued from step {} (frames after it dropped)\n",
                              done);
