@@ -134,10 +134,6 @@ H5mdTrajectory::Group& H5mdTrajectory::group(const std::string& name) {
   throw SimulationError(fmt::format("{}: no particle group {}", path_, name));
 }
 
-long H5mdTrajectory::frames() const {
-  return groups_.empty() ? 0 : static_cast<long>(groups_.front().frame_times.size());
-}
-
 std::string H5mdTrajectory::element(const Group& g, const std::string& name) const {
   return "/particles/" + g.name + "/" + name;
 }

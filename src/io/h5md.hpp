@@ -77,9 +77,6 @@ class H5mdTrajectory {
   // Writes the XDMF sidecar for the frames so far (rewritten on each call): per frame one
   // Polyvertex grid per particle group (a spatial collection of both when there are two).
   void write_xdmf(const std::string& xdmf_path) const;
-
-  // Frames of the first group (spheres if present, else fluid).
-  long frames() const;
   const std::string& path() const { return path_; }
 
  private:

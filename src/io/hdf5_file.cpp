@@ -3,7 +3,6 @@
 #include <hdf5.h>
 
 #include <algorithm>
-#include <functional>
 #include <limits>
 
 #include "core/error.hpp"
@@ -390,30 +389,14 @@ void File::append(const std::string& dataset, const std::vector<std::int64_t>& f
   append_frame(static_cast<hid_t>(id_), path_, dataset, H5T_NATIVE_INT64, frame);
 }
 
-namespace {
-
-// The dimensions of a time series (rank >= 1; frames first) of an open dataset.
-std::vector<hsize_t> series_dims(hid_t ds, const std::function<void(const char*)>& fail) {
-  Handle space{H5Dget_space(ds), H5Sclose};
-  const int rank = H5Sget_simple_extent_ndims(space.id);
-  if (rank < 1) fail("not a time series");
-  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
-  H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
-  return dims;
-}
-
-}  // namespace
-
-std::size_t File::frames(const std::string& dataset) const {
-  Handle ds{H5Dopen2(static_cast<hid_t>(id_), dataset.c_str(), H5P_DEFAULT), H5Dclose};
-  if (ds.id < 0) fail(dataset, "no such dataset");
-  return static_cast<std::size_t>(series_dims(ds.id, [&](const char* m) { fail(dataset, m); })[0]);
-}
-
 void File::truncate(const std::string& dataset, std::size_t frames) {
   Handle ds{H5Dopen2(static_cast<hid_t>(id_), dataset.c_str(), H5P_DEFAULT), H5Dclose};
   if (ds.id < 0) fail(dataset, "no such dataset");
-  std::vector<hsize_t> dims = series_dims(ds.id, [&](const char* m) { fail(dataset, m); });
+  Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  if (rank < 1) fail(dataset, "not a time series");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
   if (frames >= dims[0]) return;
   dims[0] = frames;
   if (H5Dset_extent(ds.id, dims.data()) < 0) fail(dataset, "cannot truncate the time series");

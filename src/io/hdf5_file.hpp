@@ -48,9 +48,8 @@ class File {
                      const std::vector<std::size_t>& frame_dims);
   void append(const std::string& dataset, const std::vector<double>& frame);
   void append(const std::string& dataset, const std::vector<std::int64_t>& frame);
-  // The frame count of a time series, and its truncation to the first `frames` frames (a
-  // restart drops the frames written after its checkpoint).
-  std::size_t frames(const std::string& dataset) const;
+  // Truncates a time series to its first `frames` frames (a restart drops the frames written
+  // after its checkpoint).
   void truncate(const std::string& dataset, std::size_t frames);
   // Writes HDF5's buffers to disk, so that a killed process leaves every frame so far readable.
   void flush();

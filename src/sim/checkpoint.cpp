@@ -270,12 +270,6 @@ void Simulation::save(h5::File& f) const {
   write_run_state(f, rs_, loop_started(), loop_steps());
 }
 
-namespace {
-
-// A checkpoint is input like a scene: its spheres must be a state the scene can have, and its
-// counters must agree with each other, before a run continues from it.
-}  // namespace
-
 long read_sweep_count(const h5::File& f, const std::string& path, const IntegratorParams& ip) {
   const double sweeps = f.read_attr_double("/clock", "sweep_count");
   if (!(sweeps >= 1.0 && sweeps <= static_cast<double>(ip.max_sweeps) &&
@@ -286,6 +280,8 @@ long read_sweep_count(const h5::File& f, const std::string& path, const Integrat
   return static_cast<long>(sweeps);
 }
 
+// A checkpoint is input like a scene: its spheres must be a state the scene can have, and its
+// counters must agree with each other, before a run continues from it.
 void check_spheres(const std::string& path, const Scene& sc, const Spheres& s, double rho) {
   const Geometry geo = sc.geometry();
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -331,18 +327,11 @@ void check_spheres(const std::string& path, const Scene& sc, const Spheres& s, d
         fmt::format("overlap (surface gap {:.4g} a): not a state a run can reach", ov[0].second));
 }
 
+// restart_run builds the Simulation from the checkpoint's spheres (checked), so its neighbour list
+// and forces are already those of the checkpointed state; what is left is the integrator's sweep
+// count and the run loop's state.
 void Simulation::load(const h5::File& f) {
   const std::string& path = f.path();
-  Spheres spheres = read_spheres(f);
-  check_spheres(path, scene_, spheres, sphere_density(scene_));
-  if (spheres.size() != spheres_.size())
-    throw InputError(path, "/spheres",
-                     fmt::format("holds {} spheres; the checkpoint's scene has {}: the sphere data "
-                                 "and the scene text do not belong together",
-                                 spheres.size(), spheres_.size()));
-  spheres_ = std::move(spheres);
-  nl_.update(geo_.box, spheres_.x, true);
-  evaluate();
   integrator_.set_sweep_count(read_sweep_count(f, path, scene_.integrator));
   bool started = false;
   long k = 0;

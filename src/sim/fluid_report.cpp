@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "core/constants.hpp"
@@ -146,32 +147,26 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
                           {"max_sphere_distance", res.density_dev_sphere_dist},
                           {"max_wall_distance", res.density_dev_wall_dist}}}};
   if (d.n_spheres > 0) {
-    // mean wall stress after the transient by component (the fluid "sph" and each effect), and
-    // its share of eta_r
-    nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
-    for (std::size_t c = 0; c < res.components.size(); ++c) {
-      by_effect[res.components[c]] = res.sigma_component[c];
-      eta_by_effect[res.components[c]] = res.sigma_component[c] / (d.eta * res.gdot_eff);
+    // rheology: the mean wall stress after the transient by component (the fluid "sph" and each
+    // effect) and its share of eta_r
+    if (run.scene().walls.enabled) {
+      RheologyValues r;
+      r.eta_r = res.eta_r;
+      r.eta_r_err = res.eta_r_err;
+      r.definition = "sigma_xz(fluid and effects on walls) / (eta0 gdot_eff)";
+      r.gdot_nominal = d.gdot;
+      r.gdot_eff = res.gdot_eff;
+      r.gdot_eff_err = std::numeric_limits<double>::quiet_NaN();  // not estimated (null)
+      r.eta0 = d.eta;
+      r.phi = run.spheres_volume_fraction();
+      r.samples_averaged = res.samples_averaged;
+      r.transient_strain = run.scene().run.transient_strain;
+      r.min_gap = res.min_gap;
+      r.effects = res.components;
+      r.sigma_by_effect = res.sigma_component;
+      j["rheology"] = rheology_object(r);
     }
-    if (run.scene().walls.enabled)
-      j["rheology"] = {
-          {"eta_r", res.eta_r},
-          {"eta_r_err", res.eta_r_err},
-          {"eta_r_definition", "sigma_xz(fluid and effects on walls) / (eta0 gdot_eff)"},
-          {"gdot_nominal", d.gdot},
-          {"gdot_star", shear_rate_to_star(d.gdot, d.eta)},
-          {"gdot_eff", res.gdot_eff},
-          {"gdot_eff_err", nullptr},
-          {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, d.eta)},
-          {"phi", run.spheres_volume_fraction()},
-          {"samples_averaged", res.samples_averaged},
-          {"transient_strain", run.scene().run.transient_strain},
-          {"min_gap", res.min_gap},
-          {"sigma_xz_by_effect", by_effect},
-          {"eta_r_by_effect", eta_by_effect}};
-    j["integrator"] = {{"warnings", warnings_object(res.warnings)},
-                       {"max_sweeps_used", nullptr},
-                       {"max_substeps_used", nullptr}};
+    j["integrator"] = integrator_object(res.warnings, -1, -1);
     // the effects' pair stresses (sphere-sphere lubrication, repulsion): the part of the
     // suspension stress they carry, and over eta0 gdot_eff
     nlohmann::json vir = nlohmann::json::object(), vir_eta = nlohmann::json::object();

@@ -128,9 +128,7 @@ void FluidRun::start() {
 bool FluidRun::advance(long k) {
   FluidRunResult& res = rs_.res;
   const long every = scene_.output.every, np = scene_.output.profiles;
-  const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
-  const long transient_steps =
-      d_.gdot > 0.0 ? static_cast<long>(scene_.run.transient_strain / (d_.gdot * d_.dt)) : 0;
+  const Lubrication* lub = lub_;
   step();
   if (snl_) res.warnings.add(last_stats_, scene_.integrator.sweep_tol);
   const bool sampled = k % every == 0 || k == d_.steps;
@@ -138,7 +136,7 @@ bool FluidRun::advance(long k) {
     res.series.push_back(sample());
     if (lub && snl_ && res.series.back().min_gap < lub->params().h_min)
       ++res.warnings.gap_below_floor;
-    if (lub && snl_ && k > transient_steps) {
+    if (lub && snl_ && k > d_.transient_steps) {
       // spread the sample budget over the samples still to come (as Simulation::advance)
       const std::size_t budget = static_cast<std::size_t>(scene_.output.gap_samples);
       const long left = std::max(1L, (d_.steps - k) / every + 1);

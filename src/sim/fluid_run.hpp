@@ -32,6 +32,8 @@
 
 namespace sphlub {
 
+class Lubrication;
+
 // Which analytic solution the scene's set-up has (none: reported without a reference).
 enum class FluidFlow { kNone, kChannel, kTaylorGreen };
 
@@ -46,6 +48,7 @@ struct FluidDerived {
   double dt_sound = 0.0, dt_viscous = 0.0, dt_force = 0.0;  // the three criteria (physics.md 2.6)
   double dt = 0.0;
   long steps = 0;
+  long transient_steps = 0;  // steps before run.transient_strain (the gap samples start after)
   double run_time = 0.0;
   double reynolds = 0.0, mach = 0.0;  // u_ref L / nu (L = L_z with walls, L_x without), u_ref / c
   FluidFlow flow = FluidFlow::kNone;
@@ -223,6 +226,7 @@ class FluidRun final : public Run {
   Spheres sp_;
   Geometry geo_;  // the spheres' geometry (scene coordinates)
   ForceField ff_;
+  const Lubrication* lub_ = nullptr;  // the lubrication effect of ff_, if any (gap samples)
   std::shared_ptr<SphCoupling> coupling_;
   std::unique_ptr<Integrator> integ_;
   std::unique_ptr<VerletList> snl_;

@@ -8,6 +8,7 @@
 #include "boundary/sphere_lattice.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "effects/lubrication.hpp"
 #include "io/sphere_files.hpp"
 #include "setup/build_spheres.hpp"
 #include "sim/fluid_run.hpp"
@@ -190,6 +191,7 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
     coupling_ = std::make_shared<SphCoupling>();
     ff_.effects = scene_.effects;
     ff_.effects.push_back(coupling_);
+    lub_ = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
     integ_ = std::make_unique<Integrator>(scene_.integrator);
     snl_ = std::make_unique<VerletList>(
         std::max(2.0 * sp_.max_radius() + ff_.max_gap_cutoff(), 1e-9), scene_.neighbor.skin);
@@ -219,6 +221,8 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
                                               r.time > 0.0 ? "run.time / dt" : "run.strain / dt"));
     d.dt = d.run_time / d.steps;  // whole steps ending exactly at the run time
   }
+  d.transient_steps =
+      d.gdot > 0.0 ? static_cast<long>(scene_.run.transient_strain / (d.gdot * d.dt)) : 0;
   if (with_spheres && d.gdot > 0.0 && scene_.run.transient_strain >= d.gdot * d.run_time) {
     throw InputError(scene_.name, "run.transient_strain",
                      fmt::format("the transient (strain {:g}) is not shorter than the run (strain "

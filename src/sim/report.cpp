@@ -251,33 +251,30 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
   counts.spheres = d.n;
   nlohmann::json j = summary_head(sim, res.steps_done, res.interrupted, res.wall_seconds, counts,
                                   static_cast<double>(d.n));
-  nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
   nlohmann::json tensors = nlohmann::json::object();
   for (std::size_t c = 0; c < res.components.size(); ++c) {
-    by_effect[res.components[c]] = res.sigma_component[c];
-    eta_by_effect[res.components[c]] = res.sigma_component[c] / (eta0 * res.gdot_eff);
     const Mat3& m = res.stress_component[c];
     tensors[res.components[c]] = {
         {m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
   }
-  if (sim.scene().walls.enabled)
-    j["rheology"] = {{"eta_r", res.eta_r},
-                     {"eta_r_err", res.eta_r_err},
-                     {"eta_r_definition", "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)"},
-                     {"gdot_nominal", d.gdot},
-                     {"gdot_star", d.gdot_star},
-                     {"gdot_eff", res.gdot_eff},
-                     {"gdot_eff_err", res.gdot_eff_err},
-                     {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, eta0)},
-                     {"phi", d.phi},
-                     {"samples_averaged", res.samples_averaged},
-                     {"transient_strain", sim.scene().run.transient_strain},
-                     {"min_gap", res.min_gap},
-                     {"sigma_xz_by_effect", by_effect},
-                     {"eta_r_by_effect", eta_by_effect}};
-  j["integrator"] = {{"warnings", warnings_object(res.warnings)},
-                     {"max_sweeps_used", res.max_sweeps_used},
-                     {"max_substeps_used", res.max_substeps_used}};
+  if (sim.scene().walls.enabled) {
+    RheologyValues r;
+    r.eta_r = res.eta_r;
+    r.eta_r_err = res.eta_r_err;
+    r.definition = "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)";
+    r.gdot_nominal = d.gdot;
+    r.gdot_eff = res.gdot_eff;
+    r.gdot_eff_err = res.gdot_eff_err;
+    r.eta0 = eta0;
+    r.phi = d.phi;
+    r.samples_averaged = res.samples_averaged;
+    r.transient_strain = sim.scene().run.transient_strain;
+    r.min_gap = res.min_gap;
+    r.effects = res.components;
+    r.sigma_by_effect = res.sigma_component;
+    j["rheology"] = rheology_object(r);
+  }
+  j["integrator"] = integrator_object(res.warnings, res.max_sweeps_used, res.max_substeps_used);
   j["lubrication_dynamics"] = {{"sigma_xz", res.sigma_particles + eta0 * res.gdot_eff},
                                {"sigma_xz_particles", res.sigma_particles},
                                {"sigma_xz_particles_err", res.sigma_particles_err},

@@ -126,7 +126,8 @@ class Run {
   // --- checkpoint and restart (sim/checkpoint.hpp writes the header: format, scene, clock) ---
   // The mode's state and everything its run loop has accumulated.
   virtual void save(h5::File& f) const = 0;
-  // Restores what save() wrote into a run freshly built from the checkpoint's scene; checks it.
+  // Restores what save() wrote into the run restart_run built from the checkpoint (from its
+  // scene; lubrication dynamics also from its spheres, which the constructor takes); checks it.
   virtual void load(const h5::File& f) = 0;
   // Restores the clock and the loop of a checkpointed run.
   void set_clock(long steps, double time, bool loop_started, long loop_steps) {

@@ -86,7 +86,8 @@ void Simulation::init() {
                  ? spheres_.mass[0] / (4.0 / 3.0 * kPi) * d.gdot / scene_.solvent.eta0
                  : 0.0;
   d.gdot_c_star = scene_.solvent.gdot_c_star;
-  if (const auto* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"))) {
+  lub_ = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+  if (const Lubrication* lub = lub_) {
     double m = 0.0;
     for (double mi : spheres_.mass) m += mi;
     m /= std::max<std::size_t>(1, spheres_.size());
@@ -127,7 +128,7 @@ void Simulation::start() {
 bool Simulation::advance(long k) {
   const std::size_t nc = ff_.effects.size();
   const long every = scene_.output.every;
-  const Lubrication* lub = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+  const Lubrication* lub = lub_;
   const double lz = geo_.box.length.z();
   RunResult& res = rs_.res;
   VelocityProfile& prof = res.profile;

@@ -13,6 +13,8 @@
 
 namespace sphlub {
 
+class Lubrication;
+
 // Quantities derived from the scene, as printed by `describe` and stored with every result.
 struct Derived {
   std::size_t n = 0;
@@ -138,6 +140,7 @@ class Simulation final : public Run {
   Geometry geo_;
   Spheres spheres_;
   ForceField ff_;
+  const Lubrication* lub_ = nullptr;  // the lubrication effect of ff_, if any (gap samples)
   VerletList nl_;
   Integrator integrator_;
   Derived derived_;

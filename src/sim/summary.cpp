@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "effects/rheology.hpp"
+
 namespace sphlub {
 
 nlohmann::json describe_object(const Scene& sc, const ParamSections& secs,
@@ -28,6 +30,35 @@ nlohmann::json warnings_object(const RunWarnings& w) {
           {"substeps_capped_steps", w.substeps_capped},
           {"substeps_redone", w.substeps_redone},
           {"samples_gap_below_h_min", w.gap_below_floor}};
+}
+
+nlohmann::json integrator_object(const RunWarnings& w, long max_sweeps, long max_substeps) {
+  auto count = [](long n) { return n < 0 ? nlohmann::json(nullptr) : nlohmann::json(n); };
+  return {{"warnings", warnings_object(w)},
+          {"max_sweeps_used", count(max_sweeps)},
+          {"max_substeps_used", count(max_substeps)}};
+}
+
+nlohmann::json rheology_object(const RheologyValues& r) {
+  nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
+  for (std::size_t c = 0; c < r.effects.size() && c < r.sigma_by_effect.size(); ++c) {
+    by_effect[r.effects[c]] = r.sigma_by_effect[c];
+    eta_by_effect[r.effects[c]] = r.sigma_by_effect[c] / (r.eta0 * r.gdot_eff);
+  }
+  return {{"eta_r", r.eta_r},
+          {"eta_r_err", r.eta_r_err},
+          {"eta_r_definition", r.definition},
+          {"gdot_nominal", r.gdot_nominal},
+          {"gdot_star", shear_rate_to_star(r.gdot_nominal, r.eta0)},
+          {"gdot_eff", r.gdot_eff},
+          {"gdot_eff_err", r.gdot_eff_err},
+          {"gdot_eff_star", shear_rate_to_star(r.gdot_eff, r.eta0)},
+          {"phi", r.phi},
+          {"samples_averaged", r.samples_averaged},
+          {"transient_strain", r.transient_strain},
+          {"min_gap", r.min_gap},
+          {"sigma_xz_by_effect", by_effect},
+          {"eta_r_by_effect", eta_by_effect}};
 }
 
 nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, double wall_seconds,

@@ -33,10 +33,25 @@ using DerivedRows = std::vector<std::pair<std::string, std::string>>;
 nlohmann::json describe_object(const Scene& sc, const ParamSections& secs, const DerivedRows& rows);
 // {unconverged_sweep_steps, substeps_capped_steps, substeps_redone, samples_gap_below_h_min}
 nlohmann::json warnings_object(const RunWarnings& w);
+// The `integrator` section: warnings, max_sweeps_used, max_substeps_used (null when < 0: a mode
+// that does not count them).
+nlohmann::json integrator_object(const RunWarnings& w, long max_sweeps, long max_substeps);
+
+// What the `rheology` section holds, the same keys in every mode; gdot* values follow from the
+// rates and eta0; eta_r_by_effect is sigma_xz_by_effect / (eta0 gdot_eff); NaN is written null.
+struct RheologyValues {
+  double eta_r = 0.0, eta_r_err = 0.0;
+  const char* definition = "";
+  double gdot_nominal = 0.0, gdot_eff = 0.0, gdot_eff_err = 0.0, eta0 = 1.0;
+  double phi = 0.0, transient_strain = 0.0, min_gap = 0.0;
+  long samples_averaged = 0;
+  std::vector<std::string> effects;     // the components' names
+  std::vector<double> sigma_by_effect;  // their wall shear stress, F0/a^2
+};
+nlohmann::json rheology_object(const RheologyValues& r);
 
 struct ParticleCounts {
   long spheres = 0, fluid = 0, wall = 0, sphere_boundary = 0;
-  long total() const { return spheres + fluid + wall + sphere_boundary; }
 };
 
 // The keys every mode fills the same way: schema, version, mode, scene, run, particles; the mode

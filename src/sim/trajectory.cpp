@@ -12,6 +12,7 @@ TrajectoryWriter::TrajectoryWriter(const std::string& dir, const Run& run)
       every_(run.scene().output.trajectory_every) {
   const Spheres* s = run.frame_spheres();
   const std::vector<std::int64_t> species = run.fluid_species();
+  has_fluid_ = !species.empty();
   std::error_code ec;
   if (run.loop_started() && std::filesystem::exists(h5_, ec)) {
     w_ = H5mdTrajectory::reopen(h5_, run.trajectory_box(), run.step_count(),
@@ -30,7 +31,7 @@ void TrajectoryWriter::frame(const Run& run) {
   if (run.step_count() == last_frame_step_) return;
   last_frame_step_ = run.step_count();
   if (const Spheres* s = run.frame_spheres()) w_->write_spheres(run.step_count(), run.time(), *s);
-  if (!run.fluid_species().empty()) {
+  if (has_fluid_) {
     FluidFrame fr;
     run.fluid_frame(fr);
     w_->write_fluid(run.step_count(), run.time(), fr.x, fr.v, fr.density, fr.pressure);

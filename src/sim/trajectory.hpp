@@ -40,6 +40,7 @@ class TrajectoryWriter final : public RunObserver {
   long every_;
   long last_frame_step_ = -1;
   bool continued_ = false;
+  bool has_fluid_ = false;  // the run has SPH particles (their species are fixed for the run)
 };
 
 class CheckpointWriter final : public RunObserver {
