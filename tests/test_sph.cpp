@@ -115,10 +115,10 @@ TEST(Sph, FluidAccelerationsMatchBruteForce) {
     FluidParams fp;
     fp.mass = dx * dx * dx;
     fp.eta = 0.3;
-    fp.zeta = 0.05;
+    fp.model.bulk_viscosity = 0.05;
     fp.eos.c = 3.0;
     fp.eos.p_background = 0.5;
-    fp.body_force = Vec3(0.1, 0.0, -0.2);
+    fp.model.body_force = Vec3(0.1, 0.0, -0.2);
     SphFluid fluid(fp, k, l.box, dx);
     std::vector<Vec3> acc;
     fluid.accelerations(s, acc);
@@ -126,10 +126,11 @@ TEST(Sph, FluidAccelerationsMatchBruteForce) {
     std::vector<double> p(d.size());
     for (std::size_t i = 0; i < d.size(); ++i) p[i] = fp.eos.pressure(fp.mass * d[i]);
     const auto fp_ref = brute_pressure_forces(l.box, l.x, k, d, p);
-    const auto fv_ref = brute_viscous_forces(l.box, l.x, s.v, k, d, fp.eta, fp.zeta);
+    const auto fv_ref =
+        brute_viscous_forces(l.box, l.x, s.v, k, d, fp.eta, fp.model.bulk_viscosity);
     double dev = 0.0, amax = 0.0;
     for (std::size_t i = 0; i < d.size(); ++i) {
-      const Vec3 ref = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.body_force;
+      const Vec3 ref = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.model.body_force;
       dev = std::max(dev, (acc[i] - ref).norm());
       amax = std::max(amax, ref.norm());
     }
@@ -155,10 +156,10 @@ FluidParams fluid_params(double dx) {
   FluidParams fp;
   fp.mass = dx * dx * dx;
   fp.eta = 0.3;
-  fp.zeta = 0.05;
+  fp.model.bulk_viscosity = 0.05;
   fp.eos.c = 3.0;
   fp.eos.p_background = 0.5;
-  fp.body_force = Vec3(0.1, 0.0, -0.2);
+  fp.model.body_force = Vec3(0.1, 0.0, -0.2);
   return fp;
 }
 
@@ -180,7 +181,7 @@ Channel channel(int nz, double dx, double jitter, std::uint64_t seed) {
   c.fp.wall_z[0] = nw * dx;
   c.fp.wall_z[1] = (nw + nz) * dx;
   c.fp.wall_speed = 0.7;
-  c.fp.beta_max = 1.5;
+  c.fp.model.wall_beta_max = 1.5;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-jitter * dx, jitter * dx), uv(-1.0, 1.0);
   for (int i = 0; i < nxy; ++i)
@@ -209,12 +210,12 @@ ChannelOracle channel_oracle(const Channel& c, const QuinticSpline& k, bool morr
   o.d = brute_number_density(c.box, c.s.x, k);
   std::vector<double> p(o.d.size());
   for (std::size_t i = 0; i < o.d.size(); ++i) p[i] = c.fp.eos.pressure(c.fp.mass * o.d[i]);
-  const auto f =
-      brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, o.d, p, c.fp.eta, c.fp.zeta, morris,
-                              c.fp.wall_z, c.fp.wall_speed, c.fp.beta_max, o.wf);
+  const auto f = brute_wall_fluid_forces(c.box, c.s.x, c.s.v, c.s.wall, k, o.d, p, c.fp.eta,
+                                         c.fp.model.bulk_viscosity, morris, c.fp.wall_z,
+                                         c.fp.wall_speed, c.fp.model.wall_beta_max, o.wf);
   o.acc.resize(o.d.size());
   for (std::size_t i = 0; i < o.d.size(); ++i)
-    o.acc[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.body_force);
+    o.acc[i] = c.s.wall[i] >= 0 ? Vec3::Zero() : Vec3(f[i] / c.fp.mass + c.fp.model.body_force);
   return o;
 }
 
@@ -343,7 +344,7 @@ TEST(Sph, FluidStateMatchesBruteForceTightly) {
     const Lattice l = lattice(10, dx, 0.2, 31);
     FluidState s = random_fluid(l, 32);
     FluidParams fp = fluid_params(dx);
-    fp.skin_over_dx = 1.0;  // skin 0.25: r_c + skin = L/2
+    fp.model.skin_over_dx = 1.0;  // skin 0.25: r_c + skin = L/2
     SphFluid fluid(fp, k, l.box, dx);
     EXPECT_TRUE(fluid.simd_kernel());
     std::vector<Vec3> acc;
@@ -361,11 +362,12 @@ TEST(Sph, FluidStateMatchesBruteForceTightly) {
       std::vector<double> p(d.size());
       for (std::size_t i = 0; i < d.size(); ++i) p[i] = fp.eos.pressure(fp.mass * d[i]);
       const auto fp_ref = brute_pressure_forces(l.box, s.x, k, d, p);
-      const auto fv_ref = brute_viscous_forces(l.box, s.x, s.v, k, d, fp.eta, fp.zeta);
+      const auto fv_ref =
+          brute_viscous_forces(l.box, s.x, s.v, k, d, fp.eta, fp.model.bulk_viscosity);
       std::vector<Vec3> ref(d.size());
       double dd = 0.0, dp = 0.0, pmax = 0.0;
       for (std::size_t i = 0; i < d.size(); ++i) {
-        ref[i] = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.body_force;
+        ref[i] = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.model.body_force;
         dd = std::max(dd, std::abs(s.d[i] - d[i]) / d[i]);
         dp = std::max(dp, std::abs(s.p[i] - p[i]));
         pmax = std::max(pmax, std::abs(p[i]));
@@ -387,7 +389,7 @@ TEST(Sph, MorrisViscousFormMatchesBruteForce) {
     const Lattice l = lattice(9, dx, 0.2, 51);
     FluidState s = random_fluid(l, 52);
     FluidParams fp = fluid_params(dx);
-    fp.viscous = ViscousForm::kMorris;
+    fp.model.viscous = "morris";
     SphFluid fluid(fp, k, l.box, dx);
     std::vector<Vec3> acc;
     fluid.accelerations(s, acc);
@@ -398,7 +400,7 @@ TEST(Sph, MorrisViscousFormMatchesBruteForce) {
     const auto fv_ref = brute_morris_viscous_forces(l.box, s.x, s.v, k, d, fp.eta);
     std::vector<Vec3> ref(d.size());
     for (std::size_t i = 0; i < d.size(); ++i)
-      ref[i] = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.body_force;
+      ref[i] = (fp_ref[i] + fv_ref[i]) / fp.mass + fp.model.body_force;
     EXPECT_LT(max_rel(acc, ref), 1e-12);
   };
   run(QuinticSpline(rc / 3.0));
@@ -412,7 +414,7 @@ TEST(Sph, FluidWithWallsMatchesBruteForce) {
   const QuinticSpline k(4 * dx / 3.0);
   for (const bool morris : {false, true}) {
     Channel c = channel(12, dx, 0.2, 61);
-    if (morris) c.fp.viscous = ViscousForm::kMorris;
+    if (morris) c.fp.model.viscous = "morris";
     SphFluid fluid(c.fp, k, c.box, dx);
     std::vector<Vec3> acc;
     fluid.accelerations(c.s, acc);
@@ -554,15 +556,15 @@ TEST(Sph, SpheresAgainstOracle) {
   for (const int variant : {0, 1, 2, 3, 4}) {
     const bool morris = variant == 1, rigid = variant == 2 || variant == 4;
     FluidParams fp = fluid_params(dx);
-    fp.body_force.setZero();
-    fp.viscous = morris ? ViscousForm::kMorris : ViscousForm::kEspanolRevenga;
-    fp.sphere_rigid_extrapolation = rigid;
+    fp.model.body_force.setZero();
+    fp.model.viscous = morris ? "morris" : "espanol_revenga";
+    fp.model.sphere_extrapolation = rigid ? "rigid" : "surface";
     if (variant >= 3) {
-      fp.sphere_beta_max = std::numeric_limits<double>::infinity();
-      fp.sphere_dfs_floor = 0.5 * dx;
+      fp.model.sphere_beta_max = std::numeric_limits<double>::infinity();
+      fp.model.sphere_floor_over_dx = 0.5;
     } else {
-      fp.sphere_beta_max = 1.5;  // MCF's cap (mcf_colloid_dist_ratio_max 0.5), no floor
-      fp.sphere_dfs_floor = 0.0;
+      fp.model.sphere_beta_max = 1.5;  // MCF's cap (mcf_colloid_dist_ratio_max 0.5), no floor
+      fp.model.sphere_floor_over_dx = 0.0;
     }
     std::vector<Vec3> acc1, acc2;
     FluidState s1 = s, s2 = s;
@@ -577,9 +579,9 @@ TEST(Sph, SpheresAgainstOracle) {
     std::vector<double> p(d.size());
     for (std::size_t i = 0; i < d.size(); ++i) p[i] = fp.eos.pressure(fp.mass * d[i]);
     std::vector<Vec3> bf, bt;
-    const auto f =
-        brute_sphere_fluid_forces(l.box, s.x, s.v, s.sphere, s.bodies, k, d, p, fp.eta, fp.zeta,
-                                  morris, fp.sphere_beta_max, bf, bt, rigid, fp.sphere_dfs_floor);
+    const auto f = brute_sphere_fluid_forces(
+        l.box, s.x, s.v, s.sphere, s.bodies, k, d, p, fp.eta, fp.model.bulk_viscosity, morris,
+        fp.model.sphere_beta_max, bf, bt, rigid, fp.model.sphere_floor_over_dx * dx);
     std::vector<Vec3> ref(f.size());
     Vec3 total = Vec3::Zero();
     double fmax = 0.0;

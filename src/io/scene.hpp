@@ -26,6 +26,7 @@
 #include "effects/effect.hpp"
 #include "effects/rheology.hpp"
 #include "integrators/integrator.hpp"
+#include "sph/fluid_params.hpp"
 
 namespace sphlub {
 
@@ -117,19 +118,11 @@ struct FluidSceneParams {
   std::string eos = "linear";
   double tait_gamma = 7.0;
   double background_pressure = 0.01;
-  std::string viscous = "espanol_revenga";
-  double bulk_viscosity = 0.0;
-  Vec3 body_force{0.0, 0.0, 0.0};
-  double wall_beta_max = 1.5;
   std::string initial = "rest";
   double initial_speed = 1.0;
-  double skin_over_dx = 0.3;
   double sphere_shell = 0.0;
   double sphere_fluid_gap = 0.0;
-  std::string sphere_extrapolation = "rigid";
-  double sphere_beta_max = std::numeric_limits<double>::infinity();
-  double sphere_floor_over_dx = 0.5;
-  bool sphere_sph_pairs = true;
+  SphModelParams model;  // the keys the solver takes as given (sph/fluid_params.hpp)
   template <class V>
   void visit(V& v) {
     v.boolean("enabled", enabled, "SPH solvent: fluid particles on a lattice, walls as particles");
@@ -156,38 +149,15 @@ struct FluidSceneParams {
     v.number("tait_gamma", tait_gamma, "1", "Tait exponent", Range{1.0, 20.0, false, false});
     v.number("background_pressure", background_pressure, "1",
              "background pressure p_b in units of rho U_ref^2", Range::non_negative());
-    v.choice("viscous", viscous, {"espanol_revenga", "morris"},
-             "viscous force: Espanol & Revenga 2003 (3D) or Morris, Fox & Zhu 1997");
-    v.number("bulk_viscosity", bulk_viscosity, "eta0", "bulk viscosity zeta (espanol_revenga)",
-             Range::non_negative());
-    v.vector3("body_force", body_force, "a/t0^2", "body force per unit mass (acceleration)");
-    v.number("wall_beta_max", wall_beta_max, "1",
-             "cap of Morris's extrapolation factor beta = 1 + s_wall/s_fluid at walls (inf: none)",
-             Range::at_least_or_inf(1.0));
+    model.visit(v);
     v.choice("initial", initial, {"rest", "affine", "taylor_green", "uniform"},
              "initial velocity: rest, the walls' linear shear profile, U (sin kx cos ky, "
              "-cos kx sin ky, 0) with k = 2 pi/L_x, or a uniform U along x (fluid particles)");
     v.number("initial_speed", initial_speed, "a/t0", "taylor_green / uniform: the speed U",
              Range::positive());
-    v.number("skin_over_dx", skin_over_dx, "1", "Verlet skin of the fluid neighbour list over dx",
-             Range::non_negative());
     v.number("sphere_shell", sphere_shell, "a",
              "spheres: depth of the shell of boundary particles below the surface (0: r_c)",
              Range::non_negative());
-    v.choice("sphere_extrapolation", sphere_extrapolation, {"rigid", "surface"},
-             "spheres: Morris extrapolation of the deviation from the local rigid-body motion, "
-             "or from the surface velocity at the fluid particle's projection (MCF)");
-    v.number("sphere_beta_max", sphere_beta_max, "1",
-             "spheres: cap of Morris's factor beta = 1 + d_c/d_f (inf: none; MCF: 1.5, a slip "
-             "of ~13 % on the drag at a/dx = 4)",
-             Range::at_least_or_inf(1.0));
-    v.number("sphere_floor_over_dx", sphere_floor_over_dx, "1",
-             "spheres: floor of the fluid particle's distance d_f in beta = 1 + d_c/d_f, over dx "
-             "(0: none, beta unbounded as d_f -> 0); bounds beta by 1 + shell/floor",
-             Range{0.0, 10.0, false, false});
-    v.boolean("sphere_sph_pairs", sphere_sph_pairs,
-              "spheres: boundary particles of different spheres, and of a sphere and a wall, "
-              "interact as fluid particles (MCF pp_interact_cc/cw)");
     v.number("sphere_fluid_gap", sphere_fluid_gap, "a",
              "spheres: fluid lattice points closer than this to a surface are removed at start",
              Range::non_negative());

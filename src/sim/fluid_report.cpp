@@ -99,15 +99,15 @@ std::string FluidRun::describe_text() const {
       sp_.size() > 0 ? "SPH suspension, rigid spheres of boundary particles"
                      : "SPH fluid without spheres",
       sc.fluid.kernel, sc.fluid.eos,
-      sc.fluid.viscous == "morris" ? "Morris-Fox-Zhu 1997" : "Espanol-Revenga 2003",
+      sc.fluid.model.viscous == "morris" ? "Morris-Fox-Zhu 1997" : "Espanol-Revenga 2003",
       sc.walls.enabled ? fmt::format("; walls of particles, Morris extrapolation beta <= {:g}",
-                                     sc.fluid.wall_beta_max)
+                                     sc.fluid.model.wall_beta_max)
                        : "; fully periodic",
       sp_.size() > 0
           ? fmt::format("; sphere no-slip by Morris extrapolation ({}, beta <= {:g}, d_f >= "
                         "{:g} dx); splitting integrator for the spheres (physics.md 2.6)",
-                        sc.fluid.sphere_extrapolation, sc.fluid.sphere_beta_max,
-                        sc.fluid.sphere_floor_over_dx)
+                        sc.fluid.model.sphere_extrapolation, sc.fluid.model.sphere_beta_max,
+                        sc.fluid.model.sphere_floor_over_dx)
           : "");
   if (sp_.size() > 0 && sc.solvent.rheology == "power_law_cutoff") o << kThinningLawNote;
   o << sections_text(fluid_sections(sc));

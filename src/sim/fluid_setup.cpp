@@ -37,7 +37,7 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
   d.nu = d.eta / d.rho;
   d.wall_layers = walls ? static_cast<long>(std::ceil(d.support / f.dx - 1e-9)) : 0;
   const Vec3 L = scene_.box.length;
-  const double skin = f.skin_over_dx * f.dx;
+  const double skin = f.model.skin_over_dx * f.dx;
   for (int k = 0; k < 2 + (walls ? 0 : 1); ++k) {
     if (L[k] < 2.0 * (d.support + skin) * (1.0 - 1e-12)) {
       throw InputError(file, "box.length",
@@ -46,14 +46,14 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
                                    "xyz"[k], L[k], 2.0 * (d.support + skin)));
     }
   }
-  const bool body_x_only = f.body_force.y() == 0.0 && f.body_force.z() == 0.0;
+  const bool body_x_only = f.model.body_force.y() == 0.0 && f.model.body_force.z() == 0.0;
   if (walls && body_x_only) {
     d.flow = FluidFlow::kChannel;
-    d.flow_name = d.wall_speed != 0.0 && f.body_force.x() != 0.0
+    d.flow_name = d.wall_speed != 0.0 && f.model.body_force.x() != 0.0
                       ? "Couette + Poiseuille start-up from rest (series solution)"
                   : d.wall_speed != 0.0 ? "plane Couette start-up from rest (series solution)"
                                         : "plane Poiseuille start-up from rest (series solution)";
-  } else if (!walls && f.initial == "taylor_green" && f.body_force.isZero()) {
+  } else if (!walls && f.initial == "taylor_green" && f.model.body_force.isZero()) {
     d.flow = FluidFlow::kTaylorGreen;
     d.flow_name = "decaying Taylor-Green vortex (Taylor & Green 1937)";
   } else {
@@ -77,12 +77,13 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
   d.u_ref = std::abs(d.wall_speed);
   if (f.initial == "taylor_green" || f.initial == "uniform")
     d.u_ref = std::max(d.u_ref, f.initial_speed);
-  if (walls) d.u_ref = std::max(d.u_ref, std::abs(f.body_force.x()) * L.z() * L.z() / (8.0 * d.nu));
-  if (!walls && !f.body_force.isZero() && scene_.run.time > 0.0)
-    d.u_ref = std::max(d.u_ref, f.body_force.norm() * scene_.run.time);
-  if (with_spheres && !f.body_force.isZero())  // a body force past spheres: the speed of an
-    d.u_ref = std::max(d.u_ref, f.body_force.norm() * d.rho * L.prod() /      // isolated sphere's
-                                    (6.0 * kPi * d.eta * sp_.max_radius()));  // Stokes flow
+  if (walls)
+    d.u_ref = std::max(d.u_ref, std::abs(f.model.body_force.x()) * L.z() * L.z() / (8.0 * d.nu));
+  if (!walls && !f.model.body_force.isZero() && scene_.run.time > 0.0)
+    d.u_ref = std::max(d.u_ref, f.model.body_force.norm() * scene_.run.time);
+  if (with_spheres && !f.model.body_force.isZero())  // a body force past spheres: the speed of an
+    d.u_ref = std::max(d.u_ref, f.model.body_force.norm() * d.rho * L.prod() /  // isolated sphere's
+                                    (6.0 * kPi * d.eta * sp_.max_radius()));    // Stokes flow
   if (f.sound_speed > 0.0) {
     d.c = f.sound_speed;
   } else {
@@ -99,7 +100,7 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
     // radius as the length of the flow's gradients
     const double delta = f.mach * f.mach;
     d.c = std::max({d.u_ref / f.mach, std::sqrt(d.nu * d.u_ref / (a * delta)),
-                    std::sqrt(f.body_force.norm() * a / delta)});
+                    std::sqrt(f.model.body_force.norm() * a / delta)});
   }
   if (d.u_ref == 0.0) d.u_ref = d.c * 0.1;  // only scales the background pressure then
   d.mach = d.u_ref / d.c;
@@ -133,18 +134,14 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
       }
 
   FluidParams fp;
+  fp.model = f.model;
   d.mass = d.rho * f.dx * f.dx * f.dx;
   fp.mass = d.mass;
   fp.eta = d.eta;
-  fp.zeta = f.bulk_viscosity;
-  fp.body_force = f.body_force;
-  fp.skin_over_dx = f.skin_over_dx;
   fp.walls = walls;
   fp.wall_z[0] = z_offset_;
   fp.wall_z[1] = z_offset_ + L.z();
   fp.wall_speed = d.wall_speed;
-  fp.beta_max = f.wall_beta_max;
-  fp.viscous = f.viscous == "morris" ? ViscousForm::kMorris : ViscousForm::kEspanolRevenga;
   d.p_background = f.background_pressure * d.rho * d.u_ref * d.u_ref;
   fp.eos.p_background = d.p_background;
   if (f.eos == "tait") {
@@ -171,10 +168,6 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
                                                  : density_at(WendlandC2(d.h)));
   }
   fp.eos.rho_ref = d.rho_ref;
-  fp.sphere_beta_max = f.sphere_beta_max;
-  fp.sphere_dfs_floor = f.sphere_floor_over_dx * f.dx;
-  fp.rigid_pairs = f.sphere_sph_pairs;
-  fp.sphere_rigid_extrapolation = f.sphere_extrapolation == "rigid";
   if (with_spheres) carve(box);  // after the reference density: on the full lattice
   for (std::size_t i = 0; i < s_.x.size(); ++i)
     (s_.is_sphere(i) ? d.n_boundary : s_.is_wall(i) ? d.n_wall : d.n_fluid) += 1;

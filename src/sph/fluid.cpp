@@ -34,7 +34,12 @@ inline int max_threads() {
 
 template <class Kernel>
 SphFluid<Kernel>::SphFluid(const FluidParams& p, const Kernel& k, const Box& box, double dx)
-    : p_(p), k_(k), box_(box), nb_(k.support(), p.skin_over_dx * dx) {
+    : p_(p),
+      sphere_bc_{p.model.sphere_floor_over_dx * dx, p.model.sphere_beta_max,
+                 p.model.rigid_extrapolation()},
+      k_(k),
+      box_(box),
+      nb_(k.support(), p.model.skin_over_dx * dx) {
   init_fast_kernel();
 }
 
@@ -149,9 +154,8 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
   const bool split = fast_ && walls;
   if (split) rows.ends = split_.data();
   acc.resize(n);
-  const double a_coef =
-      p_.viscous == ViscousForm::kMorris ? 2.0 * p_.eta : 5.0 * p_.eta / 3.0 - p_.zeta;
-  const double b_coef = p_.viscous == ViscousForm::kMorris ? 0.0 : 5.0 * (p_.zeta + p_.eta / 3.0);
+  const sph_terms::ViscousCoefficients vc =
+      sph_terms::viscous_coefficients(p_.model.viscous_form(), p_.eta, p_.model.bulk_viscosity);
   const double inv_m = 1.0 / p_.mass;
 #pragma omp parallel
   {
@@ -163,10 +167,10 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
     std::fill(b + 4 * static_cast<std::size_t>(lo), b + 4 * (n + 1), 0.0);
     wf_[2 * t] = wf_[2 * t + 1] = Vec3::Zero();
     Vec3* torq = tq_.data() + static_cast<std::size_t>(t) * nbody;
-    if (fast_) fluid_pairs::force_rows(rows, kc_, a_coef, b_coef, lo, hi, b);
+    if (fast_) fluid_pairs::force_rows(rows, kc_, vc.a, vc.b, lo, hi, b);
     if (!fast_ || walls) {
-      force_rows_scalar(lo, hi, split ? split_.data() : nullptr, b, walls, a_coef, b_coef,
-                        wf_[2 * t], wf_[2 * t + 1], torq);
+      force_rows_scalar(lo, hi, split ? split_.data() : nullptr, b, walls, vc, wf_[2 * t],
+                        wf_[2 * t + 1], torq);
     }
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -182,9 +186,10 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       const int i = order[q];
       // rigid particles: zero acceleration; a sphere's boundary particles keep their force
       // in acc until it is summed per sphere below
-      acc[i] = (walls && type_[q] >= 2)   ? Vec3(f[0], f[1], f[2])
-               : (walls && type_[q] >= 0) ? Vec3::Zero()
-                                          : Vec3(Vec3(f[0], f[1], f[2]) * inv_m + p_.body_force);
+      acc[i] = (walls && type_[q] >= 2) ? Vec3(f[0], f[1], f[2])
+               : (walls && type_[q] >= 0)
+                   ? Vec3::Zero()
+                   : Vec3(Vec3(f[0], f[1], f[2]) * inv_m + p_.model.body_force);
     }
   }
   if (!s.sphere.empty()) {  // per-sphere sums in slot order (any thread count: same order)

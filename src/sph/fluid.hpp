@@ -13,8 +13,8 @@
 //   dv_i/dt = -sum_j m 2 eta F_ij / (m^2 d_i d_j) v_ij,  i.e.  m dv_i/dt = -sum_j 2 eta F_ij/(d_i
 //   d_j) v_ij,
 // the Espanol-Revenga expression with a = 2 eta, b = 0 (the bulk viscosity zeta is not used).
-// Walls (FluidParams::walls): see FluidParams. Validated by the decaying Taylor-Green vortex and
-// the channel flows (validation/cases_sph.cpp). Units: any consistent set.
+// Walls and spheres: the boundary conditions of sph/boundary_terms.hpp. Validated by the decaying
+// Taylor-Green vortex and the channel flows (validation/cases_sph.cpp). Units: any consistent set.
 //
 // Implementation (speed): the pairs come from a cell-sorted CSR half list with the periodic image
 // stored per pair (neighbor/fluid_neighbors.hpp), rebuilt when a particle moved more than skin/2.
@@ -49,53 +49,12 @@
 #include "kernels/kernels.hpp"
 #include "neighbor/fluid_neighbors.hpp"
 #include "neighbor/verlet_list.hpp"
+#include "sph/boundary_terms.hpp"
 #include "sph/fluid_pairs.hpp"
+#include "sph/fluid_params.hpp"
 #include "sph/sph_pressure.hpp"
 
 namespace sphlub {
-
-enum class ViscousForm { kEspanolRevenga, kMorris };
-
-struct FluidParams {
-  double mass = 1.0;  // per particle
-  EquationOfState eos;
-  double eta = 1.0;                // shear viscosity
-  double zeta = 0.0;               // bulk viscosity (Espanol-Revenga form only)
-  Vec3 body_force = Vec3::Zero();  // acceleration g
-  double skin_over_dx = 0.3;
-  // Plane walls normal to z at z = wall_z[0] (moving at -wall_speed e_x) and wall_z[1] (+e_x),
-  // represented by wall particles beyond them (FluidState::wall); no-slip by Morris's velocity
-  // extrapolation (Morris, Fox & Zhu 1997): a fluid particle a sees wall particle B with
-  // v_aB = beta (v_a - v_wall), beta = min(beta_max, 1 + s_B / s_a) (s = distance to the plane),
-  // and B's pressure and density mirrored from a.
-  bool walls = false;
-  double wall_z[2] = {0.0, 0.0};
-  double wall_speed = 0.0;
-  double beta_max = 1.5;
-  // a cap on spheres (MCF's is 1.5: mcf_colloid_dist_ratio_max 0.5); the default is the
-  // scene's (FluidSceneParams): no cap, with the floor below set by the scene to dx/2
-  double sphere_beta_max = std::numeric_limits<double>::infinity();
-  // floor of the fluid particle's distance d_fs to the sphere surface in beta = 1 + d_cs/d_fs
-  // (0: none): bounds beta by 1 + shell/floor without the slip of the cap (ARCHITECTURE.md)
-  double sphere_dfs_floor = 0.0;
-  // Sphere extrapolation (FluidState): true (default) = of the deviation from the sphere's
-  // local rigid-body motion u_r, v_fc = beta (v_f - u_r(x_f)) + W x r_fc, with the sphere's
-  // torque from the deviation part; false = MCF's, relative to the surface velocity at the
-  // fluid particle's projection, v_fc = beta (v_f - v_s). The two agree for translation
-  // (ARCHITECTURE.md "sphere torque").
-  bool sphere_rigid_extrapolation = true;
-  // Boundary particles of different spheres, and of a sphere and a wall, interact as fluid
-  // particles (MCF pp_interact_cc / pp_interact_cw = T); false: they do not interact at all.
-  bool rigid_pairs = true;
-  ViscousForm viscous = ViscousForm::kEspanolRevenga;
-};
-
-// A rigid sphere as the fluid sees it: centre, velocity, angular velocity, radius.
-struct FluidBody {
-  Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();
-  double a = 1.0;
-  Vec3 surface_velocity(const Vec3& r) const { return v + w.cross(r); }  // at x + r
-};
 
 struct FluidState {
   std::vector<Vec3> x, v;
@@ -199,6 +158,7 @@ class SphFluid {
   static_assert(sizeof(Packed) == 64, "Packed must be one cache line");
 
   FluidParams p_;
+  sph_terms::SphereNoSlip sphere_bc_;  // from p_.model and dx
   Kernel k_;
   Box box_;
   FluidNeighbors nb_;
@@ -236,7 +196,8 @@ class SphFluid {
   // mirrored pressure and density and the extrapolated velocity; wall-wall pairs skipped). Row q
   // from begin[q] on (the part after the SIMD pass's split), or whole with begin = nullptr.
   void force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b, bool walls,
-                         double a_coef, double b_coef, Vec3& wf0, Vec3& wf1, Vec3* torq) const;
+                         const sph_terms::ViscousCoefficients& vc, Vec3& wf0, Vec3& wf1,
+                         Vec3* torq) const;
 };
 
 }  // namespace sphlub

@@ -1,7 +1,7 @@
 // SphFluid's scalar pair loops (sph/fluid.hpp): the density pass for kernels without a SIMD form,
 // and the force pass of every pair that involves a rigid particle, where the boundary conditions
-// act: Morris's wall extrapolation with mirrored pressure and density, the sphere no-slip
-// extrapolation with its torque (FluidParams), and rigid-rigid pairs. Instantiated here for the
+// act, composed from the evaluators of sph/boundary_terms.hpp: wall no-slip, sphere no-slip
+// with its torque, and rigid-rigid pairs. Instantiated here for the
 // two built-in kernels; the rest of the class is in sph/fluid.cpp.
 #include "sph/fluid.hpp"
 
@@ -34,8 +34,8 @@ void SphFluid<Kernel>::density_rows_scalar(int lo, int hi, double* b) const {
 
 template <class Kernel>
 void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b,
-                                         bool walls, double a_coef, double b_coef, Vec3& wf0,
-                                         Vec3& wf1, Vec3* torq) const {
+                                         bool walls, const sph_terms::ViscousCoefficients& vc,
+                                         Vec3& wf0, Vec3& wf1, Vec3* torq) const {
   const double rc2 = k_.support() * k_.support();
   const auto& off = nb_.offsets();
   const auto& ent = nb_.entries();
@@ -53,7 +53,8 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
       const int tt = walls ? type_[t] : -1;
       // rigid pairs: walls with walls and a sphere with itself never interact; different
       // spheres, and a sphere with a wall, as fluid particles (below)
-      if (tq >= 0 && tt >= 0 && ((tq < 2 && tt < 2) || tq == tt || !p_.rigid_pairs)) continue;
+      if (tq >= 0 && tt >= 0 && ((tq < 2 && tt < 2) || tq == tt || !p_.model.sphere_sph_pairs))
+        continue;
       const Packed& T = pk_[t];
       const double* st = sh + 4 * FluidNeighbors::code(ent[k]);
       const Vec3 r = yq - Vec3(T.y[0] - st[0], T.y[1] - st[1], T.y[2] - st[2]);
@@ -61,54 +62,20 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
       if (!(r2 < rc2) || r2 == 0.0) continue;
       const double fk = k_.f(std::sqrt(r2));
       if ((tq < 0) != (tt < 0) && (tq >= 2 || tt >= 2)) {
-        // fluid particle f, boundary particle c of sphere k: Morris extrapolation with the
-        // sphere's surface velocity, mirrored pressure and density (FluidState)
+        // fluid particle f, boundary particle c of sphere k: sphere no-slip (boundary_terms.hpp)
         const bool f_is_q = tq < 0;
         const Packed& F = f_is_q ? P : T;
         const Packed& C = f_is_q ? T : P;
-        const FluidBody& body = (*bodies_)[(f_is_q ? tt : tq) - 2];
+        const int body_k = (f_is_q ? tt : tq) - 2;
+        const FluidBody& body = (*bodies_)[body_k];
         const Vec3 rfc = f_is_q ? r : Vec3(-r);  // x_f - x_c
-        const Vec3 yf(F.y[0], F.y[1], F.y[2]), vf(F.v[0], F.v[1], F.v[2]);
+        const Vec3 yf(F.y[0], F.y[1], F.y[2]);
         const Vec3 xf = box_.min_image(yf - body.x);  // from the centre
-        const double rf = xf.norm(), dfs = rf - body.a;
-        Vec3 vfc;
-        if (dfs > 0.0) {
-          const Vec3 nrm = xf / rf;
-          const Vec3 xc = xf - rfc;  // c from the centre
-          const double dcs = body.a - xc.dot(nrm);
-          const double beta =
-              1.0 + std::min(std::max(dcs, 0.0) / std::max(dfs, p_.sphere_dfs_floor),
-                             p_.sphere_beta_max - 1.0);
-          if (p_.sphere_rigid_extrapolation) {
-            // extrapolate the deviation from the rigid-body motion u_r(x) = V + W x (x - X):
-            // v_c = u_r(x_c) - corr (v_f - u_r(x_f)), so v_fc = beta (v_f - u_r(x_f)) + W x r_fc
-            vfc = beta * (vf - body.surface_velocity(xf)) + body.w.cross(rfc);
-          } else {
-            vfc = beta * (vf - body.surface_velocity(body.a * nrm));
-          }
-        } else {
-          vfc = vf - Vec3(C.v[0], C.v[1], C.v[2]);
-        }
+        const sph_terms::SphereContact con = sph_terms::sphere_relative_velocity(
+            sphere_bc_, body, xf, rfc, Vec3(F.v[0], F.v[1], F.v[2]), Vec3(C.v[0], C.v[1], C.v[2]));
         const double w = fk * F.inv_d * F.inv_d;
-        const Vec3 f =
-            2.0 * F.pd2 * fk * rfc - w * (a_coef * vfc + (b_coef * rfc.dot(vfc) / r2) * rfc);
-        // the pair's momentum crosses the surface at x_s = X + a n: its torque on the sphere
-        // is a n x (-f) (not (x_c - X) x (-f): SPH viscous pair forces are not central, and
-        // with r_c ~ a the boundary particles' lever arms would miss ~40 % of a spinning
-        // sphere's torque; ARCHITECTURE.md "sphere torque")
-        const Vec3 arm = dfs > 0.0 ? Vec3((body.a / rf) * xf) : Vec3(xf - rfc);
-        if (p_.sphere_rigid_extrapolation && dfs > 0.0) {
-          // the torque from the deviation part only: the rigid-rotation part W x r_fc of
-          // v_fc carries no stress (a co-rotating fluid exerts none), but pair by pair it is
-          // not central, and summed over the boundary half of a fluid particle's support it
-          // would give a spinning sphere a spurious torque of O(1) (0.57 of 8 pi eta a^3 W
-          // instead of 0.98 at a/dx = 4, no cap; ARCHITECTURE.md "sphere torque")
-          const Vec3 wr = body.w.cross(rfc);
-          const Vec3 f_rigid = -w * (a_coef * wr + (b_coef * rfc.dot(wr) / r2) * rfc);
-          torq[(f_is_q ? tt : tq) - 2] -= arm.cross(f - f_rigid);
-        } else {
-          torq[(f_is_q ? tt : tq) - 2] -= arm.cross(f);
-        }
+        const Vec3 f = sph_terms::pair_force(vc, 2.0 * F.pd2, fk, w, rfc, r2, con.v_fc);
+        torq[body_k] += sph_terms::sphere_torque(sphere_bc_, con, body, vc, w, rfc, r2, f);
         // f acts on the fluid particle, -f on the boundary particle
         if (f_is_q) {
           sum += f;
@@ -126,21 +93,18 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
         continue;
       }
       if ((tq < 0) != (tt < 0)) {
-        // fluid particle a, wall particle B: mirrored pressure and density, extrapolated
-        // velocity (Morris, Fox & Zhu 1997)
+        // fluid particle a, wall particle B: wall no-slip (boundary_terms.hpp)
         const bool a_is_q = tq < 0;
         const Packed& A = a_is_q ? P : T;
         const Packed& B = a_is_q ? T : P;
         const int side = a_is_q ? tt : tq;
         const Vec3 rab = a_is_q ? r : Vec3(-r);  // x_a - x_B
         const Vec3 vw(side == 0 ? -p_.wall_speed : p_.wall_speed, 0.0, 0.0);
-        const double sa = std::abs(A.y[2] - p_.wall_z[side]);
-        const double sB = std::abs(B.y[2] - p_.wall_z[side]);
-        const double beta = std::min(p_.beta_max, 1.0 + sB / std::max(sa, 1e-12 * k_.h()));
-        const Vec3 vab = beta * (Vec3(A.v[0], A.v[1], A.v[2]) - vw);
+        const Vec3 vab = sph_terms::wall_relative_velocity(
+            std::abs(A.y[2] - p_.wall_z[side]), std::abs(B.y[2] - p_.wall_z[side]),
+            p_.model.wall_beta_max, 1e-12 * k_.h(), Vec3(A.v[0], A.v[1], A.v[2]), vw);
         const double w = fk * A.inv_d * A.inv_d;
-        const Vec3 f =
-            2.0 * A.pd2 * fk * rab - w * (a_coef * vab + (b_coef * rab.dot(vab) / r2) * rab);
+        const Vec3 f = sph_terms::pair_force(vc, 2.0 * A.pd2, fk, w, rab, r2, vab);
         if (a_is_q) {
           sum += f;
         } else {
@@ -152,9 +116,10 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
         *wf[side] -= f;
         continue;
       }
+      // two fluid particles, or boundary particles of two spheres or of a sphere and a wall
       const Vec3 v = vq - Vec3(T.v[0], T.v[1], T.v[2]);
       const double w = fk * P.inv_d * T.inv_d;
-      const Vec3 f = (P.pd2 + T.pd2) * fk * r - w * (a_coef * v + (b_coef * r.dot(v) / r2) * r);
+      const Vec3 f = sph_terms::pair_force(vc, P.pd2 + T.pd2, fk, w, r, r2, v);
       sum += f;
       double* bt = b + 4 * static_cast<std::size_t>(t);
       bt[0] -= f[0];
@@ -180,9 +145,11 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
 template void SphFluid<QuinticSpline>::density_rows_scalar(int, int, double*) const;
 template void SphFluid<WendlandC2>::density_rows_scalar(int, int, double*) const;
 template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, const std::int64_t*, double*,
-                                                         bool, double, double, Vec3&, Vec3&,
-                                                         Vec3*) const;
+                                                         bool,
+                                                         const sph_terms::ViscousCoefficients&,
+                                                         Vec3&, Vec3&, Vec3*) const;
 template void SphFluid<WendlandC2>::force_rows_scalar(int, int, const std::int64_t*, double*, bool,
-                                                      double, double, Vec3&, Vec3&, Vec3*) const;
+                                                      const sph_terms::ViscousCoefficients&, Vec3&,
+                                                      Vec3&, Vec3*) const;
 
 }  // namespace sphlub
