@@ -135,8 +135,8 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
   counts.fluid = d.n_fluid;
   counts.wall = d.n_wall;
   counts.sphere_boundary = d.n_boundary;
-  nlohmann::json j = summary_head(run, res.steps_done, res.interrupted, res.wall_seconds, counts,
-                                  static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary));
+  nlohmann::json j =
+      summary_head(run, res, counts, static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary));
   nlohmann::json sph = {{"profile_error_over_u_ref", res.profile_error},
                         {"wall_stress_over_analytic", res.wall_stress_ratio},
                         {"bulk_shear_rate", res.bulk_shear_rate},
@@ -150,21 +150,14 @@ void write_fluid_outputs(const std::string& dir, const FluidRun& run, const Flui
     // rheology: the mean wall stress after the transient by component (the fluid "sph" and each
     // effect) and its share of eta_r
     if (run.scene().walls.enabled) {
-      RheologyValues r;
-      r.eta_r = res.eta_r;
-      r.eta_r_err = res.eta_r_err;
+      RheologyContext r;
       r.definition = "sigma_xz(fluid and effects on walls) / (eta0 gdot_eff)";
       r.gdot_nominal = d.gdot;
-      r.gdot_eff = res.gdot_eff;
       r.gdot_eff_err = std::numeric_limits<double>::quiet_NaN();  // not estimated (null)
       r.eta0 = d.eta;
       r.phi = run.spheres_volume_fraction();
-      r.samples_averaged = res.samples_averaged;
       r.transient_strain = run.scene().run.transient_strain;
-      r.min_gap = res.min_gap;
-      r.effects = res.components;
-      r.sigma_by_effect = res.sigma_component;
-      j["rheology"] = rheology_object(r);
+      j["rheology"] = rheology_object(res, r);
     }
     j["integrator"] = integrator_object(res.warnings, -1, -1);
     // the effects' pair stresses (sphere-sphere lubrication, repulsion): the part of the

@@ -28,6 +28,7 @@
 #include "observables/analytic_flows.hpp"
 #include "observables/rheometry.hpp"
 #include "sim/run.hpp"
+#include "sim/run_result.hpp"
 #include "sph/fluid.hpp"
 
 namespace sphlub {
@@ -37,18 +38,15 @@ class Lubrication;
 // Which analytic solution the scene's set-up has (none: reported without a reference).
 enum class FluidFlow { kNone, kChannel, kTaylorGreen };
 
-struct FluidDerived {
+// (RunLength: dt, steps, transient_steps, wall_speed, gdot)
+struct FluidDerived : RunLength {
   long n_fluid = 0, n_wall = 0, wall_layers = 0;
   long n_spheres = 0, n_boundary = 0;  // rigid spheres and their boundary particles
   double dx = 0.0, h = 0.0, support = 0.0;
   double mass = 0.0;  // per particle: rho dx^3 (fluid, wall and sphere boundary particles alike)
   double rho = 0.0, eta = 0.0, nu = 0.0;  // density, shear viscosity, kinematic viscosity
   double c = 0.0, u_ref = 0.0, p_background = 0.0, rho_ref = 0.0;
-  double wall_speed = 0.0, gdot = 0.0;
   double dt_sound = 0.0, dt_viscous = 0.0, dt_force = 0.0;  // the three criteria (physics.md 2.6)
-  double dt = 0.0;
-  long steps = 0;
-  long transient_steps = 0;  // steps before run.transient_strain (the gap samples start after)
   double run_time = 0.0;
   double reynolds = 0.0, mach = 0.0;  // u_ref L / nu (L = L_z with walls, L_x without), u_ref / c
   FluidFlow flow = FluidFlow::kNone;
@@ -66,11 +64,10 @@ struct FluidProfile {
   double max_error() const;  // max |value - analytic| over layers (NaN without a reference)
 };
 
-struct FluidSample {
-  long step = 0;
-  double time = 0.0;
-  double kinetic = 0.0, kinetic_analytic = 0.0;  // fluid kinetic energy (analytic: Taylor-Green)
-  double density_dev = 0.0;                      // max |rho / rho_ref - 1| over fluid particles
+// (SampleBase: step, time, kinetic (the fluid's), gdot_eff and min_gap (suspensions, below))
+struct FluidSample : SampleBase {
+  double kinetic_analytic = 0.0;  // Taylor-Green
+  double density_dev = 0.0;       // max |rho / rho_ref - 1| over fluid particles
   // where it is (issue 15): the 99th percentile of |rho / rho_ref - 1| over the fluid particles,
   // and the particle with the largest deviation's distance to the nearest sphere surface and
   // to the nearest wall (a; infinity when there are none)
@@ -85,19 +82,19 @@ struct FluidSample {
   double sigma_effects[2] = {0.0, 0.0};
   std::vector<double> sigma_by_effect;      // each effect's wall stress (mean of the two walls)
   std::vector<double> virial_xz_by_effect;  // each effect's pair stress -W_xz / V (tension +)
-  double gdot_eff = 0.0, eta_r = 0.0, min_gap = 0.0;
+  double eta_r = 0.0;
   // the spheres' volume fraction in the bulk slab where gdot_eff is fitted (exact sphere-slab
   // intersections): the phi that goes with eta_r there (spheres are excluded from a layer of
   // about a at each wall, so the bulk holds more than the nominal phi)
   double phi_bulk = 0.0;
 };
 
-struct FluidRunResult {
+// (RunOutcome: steps_done, wall_seconds, interrupted, warnings; for suspensions eta_r, eta_r_err,
+// gdot_eff, min_gap, samples_averaged over the samples after run.transient_strain, gap_samples,
+// and the mean wall stress by component: the SPH fluid's pair forces ("sph"), then each effect)
+struct FluidRunResult : RunOutcome {
   std::vector<FluidSample> series;
   std::vector<FluidProfile> profiles;
-  long steps_done = 0;
-  double wall_seconds = 0.0;
-  bool interrupted = false;
   // summaries (NaN where the flow has none)
   double profile_error = 0.0;      // max layer error of the last profile over u_ref
   double decay_rate_ratio = 0.0;   // Taylor-Green: fitted energy decay rate over 4 nu k^2
@@ -107,18 +104,8 @@ struct FluidRunResult {
   // at the sample of the largest deviation: its distances (FluidSample); the mean of the
   // samples' 99th percentiles
   double density_dev_sphere_dist = 0.0, density_dev_wall_dist = 0.0, density_dev_p99_mean = 0.0;
-  // suspensions: eta_r over the samples after run.transient_strain, with its block error
-  double eta_r = 0.0, eta_r_err = 0.0, gdot_eff = 0.0, min_gap = 0.0;
-  double phi_bulk = 0.0;  // mean over the same samples as eta_r
-  long samples_averaged = 0;
-  // the mean wall stress after the transient by component: the SPH fluid's pair forces, then
-  // each effect (names in `components`), all in F0/a^2
-  std::vector<std::string> components;
-  std::vector<double> sigma_component;
+  double phi_bulk = 0.0;                    // suspensions: mean over the samples of eta_r
   std::vector<double> virial_xz_component;  // per effect (components[1..]): -W_xz / V
-  // (s, |n.v|, gdot_loc) of lubricated pairs after the transient (output.gap_samples at most)
-  std::vector<GapSample> gap_samples;
-  RunWarnings warnings;  // the sphere integrator's (suspensions)
 };
 
 // Everything FluidRun's run loop accumulates, kept between calls so that a run can be

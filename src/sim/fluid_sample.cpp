@@ -29,7 +29,8 @@ double FluidProfile::max_error() const {
 }
 
 ChannelFlow FluidRun::channel() const {
-  return ChannelFlow{scene_.box.length.z(), d_.wall_speed, scene_.fluid.model.body_force.x(), d_.nu};
+  return ChannelFlow{scene_.box.length.z(), d_.wall_speed, scene_.fluid.model.body_force.x(),
+                     d_.nu};
 }
 
 TaylorGreen FluidRun::taylor_green() const {

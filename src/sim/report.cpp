@@ -249,8 +249,7 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
 
   ParticleCounts counts;
   counts.spheres = d.n;
-  nlohmann::json j = summary_head(sim, res.steps_done, res.interrupted, res.wall_seconds, counts,
-                                  static_cast<double>(d.n));
+  nlohmann::json j = summary_head(sim, res, counts, static_cast<double>(d.n));
   nlohmann::json tensors = nlohmann::json::object();
   for (std::size_t c = 0; c < res.components.size(); ++c) {
     const Mat3& m = res.stress_component[c];
@@ -258,21 +257,14 @@ void write_run_outputs(const std::string& dir, const Simulation& sim, const RunR
         {m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
   }
   if (sim.scene().walls.enabled) {
-    RheologyValues r;
-    r.eta_r = res.eta_r;
-    r.eta_r_err = res.eta_r_err;
+    RheologyContext r;
     r.definition = "1 + sigma_xz(particles on walls) / (eta0 gdot_eff)";
     r.gdot_nominal = d.gdot;
-    r.gdot_eff = res.gdot_eff;
     r.gdot_eff_err = res.gdot_eff_err;
     r.eta0 = eta0;
     r.phi = d.phi;
-    r.samples_averaged = res.samples_averaged;
     r.transient_strain = sim.scene().run.transient_strain;
-    r.min_gap = res.min_gap;
-    r.effects = res.components;
-    r.sigma_by_effect = res.sigma_component;
-    j["rheology"] = rheology_object(r);
+    j["rheology"] = rheology_object(res, r);
   }
   j["integrator"] = integrator_object(res.warnings, res.max_sweeps_used, res.max_substeps_used);
   j["lubrication_dynamics"] = {{"sigma_xz", res.sigma_particles + eta0 * res.gdot_eff},

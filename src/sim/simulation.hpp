@@ -10,36 +10,30 @@
 #include "neighbor/verlet_list.hpp"
 #include "observables/rheometry.hpp"
 #include "sim/run.hpp"
+#include "sim/run_result.hpp"
 
 namespace sphlub {
 
 class Lubrication;
 
 // Quantities derived from the scene, as printed by `describe` and stored with every result.
-struct Derived {
+// (RunLength: dt, steps, transient_steps, wall_speed, gdot)
+struct Derived : RunLength {
   std::size_t n = 0;
   double phi = 0.0;
-  double gdot = 0.0;        // nominal 2 V_w / L_z (F0/(eta0 a^2))
-  double gdot_star = 0.0;   // 6 pi eta0 a^2 gdot / F0
-  double wall_speed = 0.0;  // V_w
-  double dt = 0.0;
-  long steps = 0;
-  long transient_steps = 0;
+  double gdot_star = 0.0;    // 6 pi eta0 a^2 gdot / F0
   double pair_cutoff = 0.0;  // centre-centre distance of the neighbour list (without skin)
   double stokes = 0.0;       // density a^2 gdot / eta0
   double lubrication_explicit_limit = 0.0;  // 0 if no lubrication
   double gdot_c_star = 0.0;
 };
 
-struct Sample {
-  long step = 0;
-  double strain = 0.0, time = 0.0;
+// (SampleBase: step, time, kinetic, gdot_eff from the wall impulse, min_gap)
+struct Sample : SampleBase {
+  double strain = 0.0;
   std::vector<double> sigma;  // wall shear stress per component, mean over the interval
   double sigma_particles = 0.0;
-  double gdot_eff = 0.0;
-  double min_gap = 0.0;
   double sweeps = 0.0, substeps = 0.0;  // mean per step over the interval
-  double kinetic = 0.0;
 };
 
 // Bulk velocity profile averaged over the samples after the transient (runs with walls).
@@ -51,26 +45,18 @@ struct VelocityProfile {
   double bulk_margin = 0.0;
 };
 
-struct RunResult {
+// (RunOutcome: steps_done, wall_seconds, interrupted, warnings, eta_r, eta_r_err, gdot_eff,
+// min_gap, samples_averaged, components, sigma_component, gap_samples)
+struct RunResult : RunOutcome {
   std::vector<Sample> series;
-  std::vector<std::string> components;
-  std::vector<GapSample> gap_samples;
-  double eta_r = 0.0, eta_r_err = 0.0;
   double sigma_particles = 0.0, sigma_particles_err = 0.0;
-  double gdot_eff = 0.0, gdot_eff_err = 0.0;
-  std::vector<double> sigma_component;  // mean wall stress per component
-  std::vector<Mat3> stress_component;   // mean virial stress tensor per component
-  double min_gap = 0.0;
+  double gdot_eff_err = 0.0;
+  std::vector<Mat3> stress_component;  // mean virial stress tensor per component
   long steps = 0;
-  long samples_averaged = 0;
-  double wall_seconds = 0.0;
   double momentum_residual = 0.0;  // |P_end - P_0 + sum dt F_walls| / (sum dt |F_walls| + |P|)
   long max_sweeps_used = 0;
   long max_substeps_used = 0;
   VelocityProfile profile;
-  RunWarnings warnings;
-  bool interrupted = false;  // stopped before the scene's length (signal or stop step)
-  long steps_done = 0;
 };
 
 // Everything Simulation::run accumulates, kept between calls so that a run can be checkpointed

@@ -39,30 +39,31 @@ nlohmann::json integrator_object(const RunWarnings& w, long max_sweeps, long max
           {"max_substeps_used", count(max_substeps)}};
 }
 
-nlohmann::json rheology_object(const RheologyValues& r) {
+nlohmann::json rheology_object(const RunOutcome& res, const RheologyContext& r) {
   nlohmann::json by_effect = nlohmann::json::object(), eta_by_effect = nlohmann::json::object();
-  for (std::size_t c = 0; c < r.effects.size() && c < r.sigma_by_effect.size(); ++c) {
-    by_effect[r.effects[c]] = r.sigma_by_effect[c];
-    eta_by_effect[r.effects[c]] = r.sigma_by_effect[c] / (r.eta0 * r.gdot_eff);
+  for (std::size_t c = 0; c < res.components.size() && c < res.sigma_component.size(); ++c) {
+    by_effect[res.components[c]] = res.sigma_component[c];
+    eta_by_effect[res.components[c]] = res.sigma_component[c] / (r.eta0 * res.gdot_eff);
   }
-  return {{"eta_r", r.eta_r},
-          {"eta_r_err", r.eta_r_err},
+  return {{"eta_r", res.eta_r},
+          {"eta_r_err", res.eta_r_err},
           {"eta_r_definition", r.definition},
           {"gdot_nominal", r.gdot_nominal},
           {"gdot_star", shear_rate_to_star(r.gdot_nominal, r.eta0)},
-          {"gdot_eff", r.gdot_eff},
+          {"gdot_eff", res.gdot_eff},
           {"gdot_eff_err", r.gdot_eff_err},
-          {"gdot_eff_star", shear_rate_to_star(r.gdot_eff, r.eta0)},
+          {"gdot_eff_star", shear_rate_to_star(res.gdot_eff, r.eta0)},
           {"phi", r.phi},
-          {"samples_averaged", r.samples_averaged},
+          {"samples_averaged", res.samples_averaged},
           {"transient_strain", r.transient_strain},
-          {"min_gap", r.min_gap},
+          {"min_gap", res.min_gap},
           {"sigma_xz_by_effect", by_effect},
           {"eta_r_by_effect", eta_by_effect}};
 }
 
-nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, double wall_seconds,
-                            const ParticleCounts& counts, double particle_steps) {
+nlohmann::json summary_head(const Run& run, const RunOutcome& res, const ParticleCounts& counts,
+                            double particle_steps) {
+  const double wall_seconds = res.wall_seconds;
   // the rate of this process's steps (a restarted run timed only the steps after its checkpoint)
   const double rate = static_cast<double>(run.driven_steps()) / std::max(wall_seconds, 1e-9);
   nlohmann::json j;
@@ -70,10 +71,11 @@ nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, d
   j["sphlub_version"] = SPHLUB_VERSION;
   j["mode"] = run.mode();
   j["scene"] = {{"name", run.scene().name}, {"title", run.scene().title}};
-  j["run"] = {{"steps", run.planned_steps()}, {"steps_done", steps_done},
-              {"interrupted", interrupted},   {"time", run.time()},
-              {"dt", run.time_step()},        {"wall_seconds", wall_seconds},
-              {"steps_per_second", rate},     {"particle_steps_per_second", rate * particle_steps}};
+  j["run"] = {
+      {"steps", run.planned_steps()},   {"steps_done", res.steps_done},
+      {"interrupted", res.interrupted}, {"time", run.time()},
+      {"dt", run.time_step()},          {"wall_seconds", wall_seconds},
+      {"steps_per_second", rate},       {"particle_steps_per_second", rate * particle_steps}};
   j["particles"] = {{"spheres", counts.spheres},
                     {"fluid", counts.fluid},
                     {"wall", counts.wall},

@@ -22,6 +22,7 @@
 #include "integrators/integrator.hpp"
 #include "sim/report.hpp"
 #include "sim/run.hpp"
+#include "sim/run_result.hpp"
 
 namespace sphlub {
 
@@ -37,18 +38,16 @@ nlohmann::json warnings_object(const RunWarnings& w);
 // that does not count them).
 nlohmann::json integrator_object(const RunWarnings& w, long max_sweeps, long max_substeps);
 
-// What the `rheology` section holds, the same keys in every mode; gdot* values follow from the
-// rates and eta0; eta_r_by_effect is sigma_xz_by_effect / (eta0 gdot_eff); NaN is written null.
-struct RheologyValues {
-  double eta_r = 0.0, eta_r_err = 0.0;
-  const char* definition = "";
-  double gdot_nominal = 0.0, gdot_eff = 0.0, gdot_eff_err = 0.0, eta0 = 1.0;
-  double phi = 0.0, transient_strain = 0.0, min_gap = 0.0;
-  long samples_averaged = 0;
-  std::vector<std::string> effects;     // the components' names
-  std::vector<double> sigma_by_effect;  // their wall shear stress, F0/a^2
+// The `rheology` section, the same keys in every mode: the shared results (RunOutcome: eta_r,
+// its error, gdot_eff, min_gap, samples_averaged, sigma by component) and what the mode states
+// about them here; gdot* values follow from the rates and eta0; eta_r_by_effect is
+// sigma_xz_by_effect / (eta0 gdot_eff); NaN is written null.
+struct RheologyContext {
+  const char* definition = "";  // how eta_r is measured
+  double gdot_nominal = 0.0, gdot_eff_err = 0.0, eta0 = 1.0;
+  double phi = 0.0, transient_strain = 0.0;
 };
-nlohmann::json rheology_object(const RheologyValues& r);
+nlohmann::json rheology_object(const RunOutcome& res, const RheologyContext& r);
 
 struct ParticleCounts {
   long spheres = 0, fluid = 0, wall = 0, sphere_boundary = 0;
@@ -57,8 +56,8 @@ struct ParticleCounts {
 // The keys every mode fills the same way: schema, version, mode, scene, run, particles; the mode
 // adds rheology, integrator, its own section and describe. `particle_steps` counts the particles
 // a step moves (spheres in lubrication dynamics, every SPH particle in SPH runs).
-nlohmann::json summary_head(const Run& run, long steps_done, bool interrupted, double wall_seconds,
-                            const ParticleCounts& counts, double particle_steps);
+nlohmann::json summary_head(const Run& run, const RunOutcome& res, const ParticleCounts& counts,
+                            double particle_steps);
 
 // Writes `summary` to dir/summary.json (atomically).
 void write_summary(const std::string& dir, const nlohmann::json& summary);
