@@ -58,6 +58,27 @@ struct Range {
 
 std::string format_number(double x);
 
+// A reader of one table of parameters into a parameter struct's visit(): what the effect
+// registry (effects/registry.hpp) builds an effect from without knowing the file format. The
+// scene's strict TOML reader (io/toml_reader.hpp) is one.
+class ParamReader {
+ public:
+  virtual ~ParamReader() = default;
+  virtual void number(const char* key, double& x, const char* dim, const char* doc,
+                      Range r = {}) = 0;
+  virtual void integer(const char* key, long& x, const char* dim, const char* doc,
+                       Range r = {}) = 0;
+  virtual void boolean(const char* key, bool& x, const char* doc) = 0;
+  virtual void choice(const char* key, std::string& x, std::initializer_list<const char*> allowed,
+                      const char* doc) = 0;
+  virtual void text(const char* key, std::string& x, const char* doc) = 0;
+  virtual void vector3(const char* key, Vec3& x, const char* dim, const char* doc,
+                       Range r = {}) = 0;
+  virtual void bool3(const char* key, std::array<bool, 3>& x, const char* doc) = 0;
+  // Throws InputError naming the table's file and the full key.
+  [[noreturn]] virtual void fail(const std::string& key, const std::string& message) const = 0;
+};
+
 // Collects ParamInfo for `describe` and outputs. `defaults` is a default-constructed struct of
 // the same type, visited in lock-step, so the default column comes from the initialisers.
 class DescribeVisitor {

@@ -10,7 +10,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
-#include "io/effect_registry.hpp"
+#include "effects/registry.hpp"
 #include "io/sphere_files.hpp"
 #include "io/toml_reader.hpp"
 

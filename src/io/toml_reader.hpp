@@ -11,19 +11,19 @@
 
 namespace sphlub {
 
-class TomlReader {
+class TomlReader final : public ParamReader {
  public:
   // `table` may be null (all defaults). `prefix` is prepended to keys in messages ("spheres.").
   TomlReader(const toml::table* table, std::string file, std::string prefix);
 
-  void number(const char* key, double& x, const char* dim, const char* doc, Range r = {});
-  void integer(const char* key, long& x, const char* dim, const char* doc, Range r = {});
-  void boolean(const char* key, bool& x, const char* doc);
+  void number(const char* key, double& x, const char* dim, const char* doc, Range r = {}) override;
+  void integer(const char* key, long& x, const char* dim, const char* doc, Range r = {}) override;
+  void boolean(const char* key, bool& x, const char* doc) override;
   void choice(const char* key, std::string& x, std::initializer_list<const char*> allowed,
-              const char* doc);
-  void text(const char* key, std::string& x, const char* doc);
-  void vector3(const char* key, Vec3& x, const char* dim, const char* doc, Range r = {});
-  void bool3(const char* key, std::array<bool, 3>& x, const char* doc);
+              const char* doc) override;
+  void text(const char* key, std::string& x, const char* doc) override;
+  void vector3(const char* key, Vec3& x, const char* dim, const char* doc, Range r = {}) override;
+  void bool3(const char* key, std::array<bool, 3>& x, const char* doc) override;
   // Marks a key as handled elsewhere (e.g. "type" of an effect entry).
   void skip(const char* key) { known_.insert(key); }
   bool has(const char* key) const { return table_ && table_->contains(key); }
@@ -31,7 +31,7 @@ class TomlReader {
   // Throws if the table has a key no visitor asked for.
   void finish() const;
 
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const override;
   const std::string& file() const { return file_; }
   const std::string& prefix() const { return prefix_; }
 

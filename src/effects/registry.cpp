@@ -1,4 +1,4 @@
-#include "io/effect_registry.hpp"
+#include "effects/registry.hpp"
 
 #include "effects/lubrication.hpp"
 #include "effects/repulsion.hpp"
@@ -7,7 +7,7 @@ namespace sphlub {
 
 namespace {
 
-std::shared_ptr<Effect> make_lubrication(TomlReader& r, const SolventRheology& rheology) {
+std::shared_ptr<Effect> make_lubrication(ParamReader& r, const SolventRheology& rheology) {
   LubricationParams p;
   p.visit(r);
   if (p.h_min >= p.h_cut) r.fail("h_min", "must be smaller than h_cut");
@@ -17,7 +17,7 @@ std::shared_ptr<Effect> make_lubrication(TomlReader& r, const SolventRheology& r
   return std::make_shared<Lubrication>(p, rheology);
 }
 
-std::shared_ptr<Effect> make_repulsion(TomlReader& r, const SolventRheology&) {
+std::shared_ptr<Effect> make_repulsion(ParamReader& r, const SolventRheology&) {
   RepulsionParams p;
   p.visit(r);
   if (p.s_min >= p.cutoff_tau * p.tau_inv)
