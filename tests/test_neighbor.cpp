@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "boundary/geometry.hpp"
 #include "core/box.hpp"
 #include "neighbor/verlet_list.hpp"
 #include "reference/brute_force_pairs.hpp"
@@ -390,6 +391,39 @@ TEST(VerletList, RejectsBadParameters) {
   EXPECT_THROW(VerletList(std::nan(""), 0.1), std::invalid_argument);
   EXPECT_THROW(VerletList(2.5, -0.1), std::invalid_argument);
   EXPECT_NO_THROW(VerletList(2.5, 0.0));
+}
+
+// Geometry::separation (the one pair separation of the spheres' physics) is the nearest periodic
+// image, found here by trying every image shift; pair_gap_below and relative_velocity build on it.
+TEST(Geometry, SeparationIsTheNearestImage) {
+  Geometry geo;
+  geo.box = make_box(7.0, 5.0, 9.0, true, true, false);
+  geo.walls.enabled = true;
+  geo.walls.speed = 2.0;
+  Rng rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 12.0);
+  Spheres s;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 x(u(rng), u(rng), std::abs(u(rng)));
+    s.add(x, 1.0, 1.0, Vec3(u(rng), u(rng), u(rng)));
+  }
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; j += 7) {
+      const Vec3 raw = s.x[i] - s.x[j];
+      Vec3 best = raw;
+      for (int a = -3; a <= 3; ++a)
+        for (int b = -3; b <= 3; ++b) {
+          const Vec3 c = raw + Vec3(a * 7.0, b * 5.0, 0.0);
+          if (c.squaredNorm() < best.squaredNorm()) best = c;
+        }
+      const Vec3 d = geo.separation(s.x[i], s.x[j]);
+      EXPECT_LT((d - best).norm(), 1e-12) << i << " " << j;
+      EXPECT_EQ(geo.relative_velocity(s, i, j), s.v[i] - s.v[j]);
+      PairGap g;
+      const bool near = pair_gap_below(geo, s, IndexPair{i, j}, 0.5, g);
+      EXPECT_EQ(near, i != j && best.norm() - 2.0 < 0.5) << i << " " << j;
+      if (near) EXPECT_NEAR(g.gap, best.norm() - 2.0, 1e-12);
+    }
 }
 
 }  // namespace

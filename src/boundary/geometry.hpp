@@ -3,6 +3,7 @@
 // periodic). All lengths in a, speeds in a F0/(eta0 a^2).
 #pragma once
 #include <cmath>
+#include <vector>
 
 #include "core/box.hpp"
 #include "core/spheres.hpp"
@@ -25,6 +26,19 @@ struct Geometry {
   double nominal_shear_rate() const {
     return walls.enabled ? 2.0 * walls.speed / box.length.z() : 0.0;
   }
+  // The separation x_i - x_j of two points as the boundaries define it: the minimum image along
+  // the periodic directions. Every pair separation of the spheres' physics and measurements goes
+  // through here (and relative_velocity below), so that Lees-Edwards periodic shear (an image
+  // across z shifted along x by the accumulated strain and moving at gdot L_z) is a change in
+  // this struct and its tests (ARCHITECTURE.md "Lees-Edwards").
+  Vec3 separation(const Vec3& xi, const Vec3& xj) const { return box.min_image(xi - xj); }
+  // The relative velocity v_i - v_j of spheres i and j, seen across the image separation()
+  // picks: with walls and plain periodic images the velocities' difference (Lees-Edwards adds
+  // the image's shear velocity here).
+  Vec3 relative_velocity(const std::vector<Vec3>& v, int i, int j) const { return v[i] - v[j]; }
+  Vec3 relative_velocity(const Spheres& s, int i, int j) const {
+    return relative_velocity(s.v, i, j);
+  }
   // Gap between a sphere surface and wall `side` (negative if it penetrates).
   double wall_gap(const Vec3& x, double radius, int side) const {
     return side == 0 ? x.z() - radius : box.length.z() - x.z() - radius;
@@ -38,9 +52,9 @@ struct PairGap {
   Vec3 d;
   double r, gap;
 };
-inline bool pair_gap_below(const Box& box, const Spheres& s, IndexPair p, double cut,
+inline bool pair_gap_below(const Geometry& geo, const Spheres& s, IndexPair p, double cut,
                            PairGap& out) {
-  out.d = box.min_image(s.x[p.i] - s.x[p.j]);
+  out.d = geo.separation(s.x[p.i], s.x[p.j]);
   const double reach = s.radius[p.i] + s.radius[p.j] + cut, r2 = out.d.squaredNorm();
   if (!(r2 < reach * reach) || r2 == 0.0) return false;
   out.r = std::sqrt(r2);

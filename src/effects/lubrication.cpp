@@ -126,7 +126,7 @@ double Lubrication::explicit_limit(double a, double m) const {
 bool Lubrication::contact_geometry(const Geometry& geo, const Spheres& s, IndexPair p,
                                    Contact& out) const {
   PairGap g;
-  if (!pair_gap_below(geo.box, s, p, p_.h_cut, g)) return false;
+  if (!pair_gap_below(geo, s, p, p_.h_cut, g)) return false;
   const double ai = s.radius[p.i], aj = s.radius[p.j], h = g.gap;
   out.i = p.i;
   out.j = p.j;
@@ -171,7 +171,7 @@ double Lubrication::normal_resistance(const Geometry& geo, const Spheres& s, Ind
   const double ai = s.radius[p.i], aj = s.radius[p.j];
   k.a_red = ai * aj / (ai + aj);
   k.c = pair_coefficients(gap, ai, aj);
-  return eta_factor(k, s.v[p.i] - s.v[p.j]) * k.c.sq;
+  return eta_factor(k, geo.relative_velocity(s, p.i, p.j)) * k.c.sq;
 }
 
 void Lubrication::prepare(const Geometry& geo, const Spheres& s,
@@ -207,7 +207,7 @@ void Lubrication::compute(const Geometry& geo, const Spheres& s,
   for (const IndexPair& p : pairs) {
     if (!contact_geometry(geo, s, p, k)) continue;
     const int i = k.i, j = k.j;
-    const Vec3 v_ij = s.v[i] - s.v[j];
+    const Vec3 v_ij = geo.relative_velocity(s, i, j);
     const double eta = eta_factor(k, v_ij);
     // relative surface velocity at the point of closest approach
     const Vec3 u =
@@ -249,7 +249,7 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
   const double inv_total = 1.0 / dt_total;
   for (const Contact& k : cache_) {
     const int i = k.i, j = k.j;
-    const Vec3 v_ij = s.v[i] - s.v[j];
+    const Vec3 v_ij = geo.relative_velocity(s, i, j);
     const double eta = eta_factor(k, v_ij);  // pre-update velocity (Decision 5)
     if (!rot) {
       // closed-form backward Euler of the pair's relative velocity (Bian & Ellero 2014;

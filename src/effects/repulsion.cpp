@@ -8,7 +8,7 @@ void Repulsion::compute(const Geometry& geo, const Spheres& s, const std::vector
                         ForceComponent& out) const {
   const double s_cut = gap_cutoff();
   for (const IndexPair& p : pairs) {
-    const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+    const Vec3 d = geo.separation(s.x[p.i], s.x[p.j]);
     const double r = d.norm();
     const double gap = r - s.radius[p.i] - s.radius[p.j];
     if (!(gap < s_cut) || r == 0.0) continue;
@@ -39,8 +39,7 @@ double Repulsion::total_energy(const Geometry& geo, const Spheres& s,
   const double s_cut = gap_cutoff();
   double u = 0.0;
   for (const IndexPair& p : pairs) {
-    const double gap =
-        geo.box.min_image(s.x[p.i] - s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j];
+    const double gap = geo.separation(s.x[p.i], s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j];
     if (gap < s_cut) u += energy(gap);
   }
   if (geo.walls.enabled && p_.walls) {
@@ -58,8 +57,7 @@ double Repulsion::min_gap(const Geometry& geo, const Spheres& s,
                           const std::vector<IndexPair>& pairs) const {
   double g = std::numeric_limits<double>::infinity();
   for (const IndexPair& p : pairs) {
-    const double gap =
-        geo.box.min_image(s.x[p.i] - s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j];
+    const double gap = geo.separation(s.x[p.i], s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j];
     g = std::min(g, gap);
   }
   if (geo.walls.enabled && p_.walls) {

@@ -104,10 +104,10 @@ void check_overlaps(const Geometry& geo, const Spheres& s, const std::vector<Ind
     const auto i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
     const double contact = s.radius[i] + s.radius[j];
     const double lim = (1.0 - kOverlapStop) * contact;
-    const Vec3 d = geo.box.min_image(s.x[i] - s.x[j]);
+    const Vec3 d = geo.separation(s.x[i], s.x[j]);
     if (d.squaredNorm() < lim * lim) {
       const double r = d.norm();
-      const double vn = r > 0.0 ? (s.v[i] - s.v[j]).dot(d / r) : 0.0;
+      const double vn = r > 0.0 ? geo.relative_velocity(s, p.i, p.j).dot(d / r) : 0.0;
       throw SimulationError(fmt::format(
           "spheres {} and {} overlap: surface gap {:.4g} a, more than {:g} % of their contact "
           "distance (normal relative speed now {:.4g} a/t0, time step {:.4g} t0): the step is "
@@ -200,7 +200,7 @@ void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
   contacts_.clear();
   PairGap g;
   for (const IndexPair& p : pairs) {
-    if (!pair_gap_below(geo.box, s, p, cut, g)) continue;
+    if (!pair_gap_below(geo, s, p, cut, g)) continue;
     contacts_.push_back(
         {p, false, g.gap, s.mass[p.i] * s.mass[p.j] / (s.mass[p.i] + s.mass[p.j]), g.d / g.r});
   }
@@ -217,8 +217,9 @@ void Integrator::build_contacts(const Geometry& geo, const Spheres& s,
 
 // Normal relative velocity (v_i - v_j).n of a contact; for a wall v_i.n (the walls move along x
 // only). Negative when the gap closes.
-inline double normal_velocity(const Integrator::ContactGeom& c, const std::vector<Vec3>& v) {
-  return c.wall ? v[c.p.i].dot(c.n) : (v[c.p.i] - v[c.p.j]).dot(c.n);
+inline double normal_velocity(const Geometry& geo, const Integrator::ContactGeom& c,
+                              const std::vector<Vec3>& v) {
+  return c.wall ? v[c.p.i].dot(c.n) : geo.relative_velocity(v, c.p.i, c.p.j).dot(c.n);
 }
 
 double Integrator::gap_fraction() const {
@@ -252,7 +253,7 @@ double Integrator::substep_limit(const Geometry& geo, const Spheres& s,
       h_min = std::min(
           h_min, (c2 * zeta + std::sqrt(c2 * c2 * zeta * zeta + 4.0 * c2 * k * c.m_r)) / (2.0 * k));
     }
-    const double v_close = -normal_velocity(c, s.v);
+    const double v_close = -normal_velocity(geo, c, s.v);
     const double g = std::max(c.gap, 1e-8);
     const double excess = v_close - cgap * g * zeta / c.m_r;
     if (v_close > 0.0 && excess > 0.0) h_min = std::min(h_min, cgap * g / excess);
@@ -260,11 +261,11 @@ double Integrator::substep_limit(const Geometry& geo, const Spheres& s,
   return h_min;
 }
 
-double Integrator::drift_limit(const Spheres& s) const {
+double Integrator::drift_limit(const Geometry& geo, const Spheres& s) const {
   const double cgap = gap_fraction();
   double h_max = std::numeric_limits<double>::infinity();
   for (const ContactGeom& c : contacts_) {
-    const double v_close = -normal_velocity(c, s.v);
+    const double v_close = -normal_velocity(geo, c, s.v);
     if (c.gap > 0.0 && v_close > 0.0) h_max = std::min(h_max, cgap * c.gap / v_close);
   }
   return h_max;
@@ -291,7 +292,8 @@ void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff
   // the gaps.
   auto normal_rates = [&](const std::vector<Vec3>& v, std::vector<double>& out) {
     out.resize(contacts_.size());
-    for (std::size_t q = 0; q < contacts_.size(); ++q) out[q] = normal_velocity(contacts_[q], v);
+    for (std::size_t q = 0; q < contacts_.size(); ++q)
+      out[q] = normal_velocity(geo, contacts_[q], v);
   };
   auto rel = [](double num, double den) {
     if (den == 0.0) return num == 0.0 ? 0.0 : 1.0;
@@ -402,7 +404,7 @@ StepStats Integrator::step_splitting(const Geometry& geo, Spheres& s, ForceField
         lap(clk, timings_.substeps);
         implicit_update(geo, s, ff, h, st);
         lap(clk, timings_.sweeps);
-        const double h_ok = drift_limit(s);
+        const double h_ok = drift_limit(geo, s);
         if (h <= h_ok || h <= h_floor) break;
         s.v = v_start_;
         s.omega = w_start_;

@@ -145,7 +145,7 @@ class Integrator {
   double substep_limit(const Geometry& geo, const Spheres& s, const ForceField& ff) const;
   // Largest sub-step the current (post-sweep) velocities allow without closing any gap by
   // more than gap_fraction() of itself.
-  double drift_limit(const Spheres& s) const;
+  double drift_limit(const Geometry& geo, const Spheres& s) const;
   double gap_fraction() const;
   // Adaptive sweeps over one sub-step h; the components of the accepted run are left in best_.
   void implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h, StepStats& st);

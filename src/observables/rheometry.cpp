@@ -42,14 +42,14 @@ std::size_t collect_gap_samples(const Geometry& geo, const Spheres& s,
   const double h_cut = lub.params().h_cut;
   std::size_t in_range = 0;
   for (const IndexPair& p : pairs) {
-    const Vec3 d = geo.box.min_image(s.x[p.i] - s.x[p.j]);
+    const Vec3 d = geo.separation(s.x[p.i], s.x[p.j]);
     const double r = d.norm();
     const double ai = s.radius[p.i], aj = s.radius[p.j];
     const double h = r - ai - aj;
     if (!(h < h_cut)) continue;
     if ((in_range++ + offset) % stride != 0 || out.size() >= max_total) continue;
     const Vec3 n = d / r;
-    const Vec3 v = s.v[p.i] - s.v[p.j];
+    const Vec3 v = geo.relative_velocity(s, p.i, p.j);
     out.push_back({h, std::abs(n.dot(v)), lub.gap_shear_rate(h, ai * aj / (ai + aj), n, v)});
   }
   return in_range;
@@ -71,7 +71,7 @@ double bulk_volume_fraction(const Geometry& geo, const Spheres& s, double bulk_m
 double min_surface_gap(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) {
   double g = std::numeric_limits<double>::infinity();
   for (const IndexPair& p : pairs) {
-    g = std::min(g, geo.box.min_image(s.x[p.i] - s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j]);
+    g = std::min(g, geo.separation(s.x[p.i], s.x[p.j]).norm() - s.radius[p.i] - s.radius[p.j]);
   }
   if (geo.walls.enabled) {
     for (std::size_t i = 0; i < s.size(); ++i) {

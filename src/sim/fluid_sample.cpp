@@ -98,8 +98,8 @@ FluidSample FluidRun::sample() const {
     const Vec3 xm = position(i_max);  // scene coordinates, as the spheres and the walls
     q.density_dev_sphere_dist = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < sp_.size(); ++b)
-      q.density_dev_sphere_dist = std::min(
-          q.density_dev_sphere_dist, geo_.box.min_image(xm - sp_.x[b]).norm() - sp_.radius[b]);
+      q.density_dev_sphere_dist =
+          std::min(q.density_dev_sphere_dist, geo_.separation(xm, sp_.x[b]).norm() - sp_.radius[b]);
     q.density_dev_wall_dist = scene_.walls.enabled
                                   ? std::min(xm.z(), scene_.box.length.z() - xm.z())
                                   : std::numeric_limits<double>::infinity();
