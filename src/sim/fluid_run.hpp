@@ -200,7 +200,6 @@ class FluidRun final : public Run {
   // The summaries of a (possibly partial) run from the run state into res.
   void finish_result(FluidRunResult& res) const;
   struct Solver;               // the SphFluid of the scene's kernel
-  void carve(const Box& box);  // cuts the spheres from the lattice (physics.md 2.5)
   void place_boundary();       // boundary particles and bodies from the sphere state
   void advance_by(double dt);  // one step (fluid alone, or the suspension order)
   FluidDerived d_;

@@ -1,16 +1,17 @@
-// FluidRun's set-up: derived quantities, the lattice and its wall layers, the sphere carving,
-// the solver's parameters and the time step (physics.md 2.6).
+// FluidRun's set-up: derived quantities, the particles (setup/fluid_lattice.hpp: lattice, wall
+// layers, reference density, sphere carving), the solver's parameters and the time step
+// (physics.md 2.6).
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "boundary/sphere_lattice.hpp"
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "effects/lubrication.hpp"
 #include "io/sphere_files.hpp"
 #include "setup/build_spheres.hpp"
+#include "setup/fluid_lattice.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/fluid_solver.hpp"
 #include "sim/run_length.hpp"
@@ -106,32 +107,20 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
   d.mach = d.u_ref / d.c;
   d.reynolds = d.u_ref * (walls ? L.z() : L.x()) / d.nu;
 
-  // particles: the fluid lattice, then the wall layers (solver z = scene z + offset)
-  z_offset_ = d.wall_layers * f.dx;
-  const long nx = std::lround(L.x() / f.dx), ny = std::lround(L.y() / f.dx),
-             nz = std::lround(L.z() / f.dx);
-  Box box;
-  box.length = Vec3(L.x(), L.y(), L.z() + 2.0 * z_offset_);
-  box.periodic = {true, true, !walls};
-  const TaylorGreen tg{L.x(), f.initial_speed, d.nu};
-  for (long i = 0; i < nx; ++i)
-    for (long j = 0; j < ny; ++j)
-      for (long l = -d.wall_layers; l < nz + d.wall_layers; ++l) {
-        const Vec3 x((i + 0.5) * f.dx, (j + 0.5) * f.dx, (l + 0.5) * f.dx);
-        const int side = l < 0 ? 0 : (l >= nz ? 1 : -1);
-        Vec3 v = Vec3::Zero();
-        if (side >= 0) v.x() = side == 0 ? -d.wall_speed : d.wall_speed;
-        if (f.initial == "affine" && side < 0) v.x() = d.gdot * (x.z() - 0.5 * L.z());
-        if (f.initial == "uniform" && side < 0) v.x() = f.initial_speed;
-        if (f.initial == "taylor_green") {
-          const double k = tg.k();
-          v = f.initial_speed * Vec3(std::sin(k * x.x()) * std::cos(k * x.y()),
-                                     -std::cos(k * x.x()) * std::sin(k * x.y()), 0.0);
-        }
-        s_.x.push_back(Vec3(x.x(), x.y(), x.z() + z_offset_));
-        s_.v.push_back(v);
-        if (walls) s_.wall.push_back(side);
-      }
+  // particles: the fluid lattice, then the wall layers (setup/fluid_lattice.hpp)
+  FluidLatticeSpec spec;
+  spec.length = L;
+  spec.dx = f.dx;
+  spec.walls = walls;
+  spec.wall_layers = d.wall_layers;
+  spec.wall_speed = d.wall_speed;
+  spec.initial = f.initial;
+  spec.initial_speed = f.initial_speed;
+  spec.gdot = d.gdot;
+  spec.nu = d.nu;
+  FluidLattice lat = build_fluid_lattice(spec);
+  z_offset_ = lat.z_offset;
+  const Box box = lat.box;
 
   FluidParams fp;
   fp.model = f.model;
@@ -152,23 +141,16 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
     fp.eos.c = d.c;
   }
   // the lattice's own number density (an interior fluid particle) is the reference, so the
-  // fluid starts at p = p_b: one particle's kernel sum over the lattice (no pair list, which at
-  // production sizes would cost more memory than the run)
-  {
-    const Vec3& xp = s_.x[static_cast<std::size_t>(d.wall_layers + nz / 2)];  // column 0
-    auto density_at = [&](const auto& k) {
-      double nd = 0.0;
-      for (const Vec3& xj : s_.x) {
-        const double r = box.min_image(xp - xj).norm();
-        if (r < k.support()) nd += k.w(r);
-      }
-      return nd;
-    };
-    d.rho_ref = fp.mass * (f.kernel == "quintic" ? density_at(QuinticSpline(d.h))
-                                                 : density_at(WendlandC2(d.h)));
-  }
+  // fluid starts at p = p_b
+  d.rho_ref = fp.mass * lattice_number_density(lat, d.wall_layers, f.kernel, d.h);
   fp.eos.rho_ref = d.rho_ref;
-  if (with_spheres) carve(box);  // after the reference density: on the full lattice
+  if (with_spheres) {  // after the reference density: on the full lattice
+    BoundaryParticles bp = carve_fluid_lattice(
+        lat, sp_, f.sphere_shell > 0.0 ? f.sphere_shell : d.support, f.sphere_fluid_gap);
+    boundary_ = std::move(bp.index);
+    offset_ = std::move(bp.offset);
+  }
+  s_ = std::move(lat.state);
   for (std::size_t i = 0; i < s_.x.size(); ++i)
     (s_.is_sphere(i) ? d.n_boundary : s_.is_wall(i) ? d.n_wall : d.n_fluid) += 1;
   if (f.kernel == "quintic")
@@ -227,38 +209,6 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
 
 Vec3 FluidRun::position(std::size_t i) const {
   return Vec3(s_.x[i].x(), s_.x[i].y(), s_.x[i].z() - z_offset_);
-}
-
-void FluidRun::carve(const Box& box) {
-  const FluidSceneParams& f = scene_.fluid;
-  Spheres shifted = sp_;
-  for (Vec3& x : shifted.x) x.z() += z_offset_;
-  const double shell = f.sphere_shell > 0.0 ? f.sphere_shell : d_.support;
-  const SphereCarving c = carve_spheres(box, s_.x, shifted, shell, f.sphere_fluid_gap);
-  FluidState t;
-  for (std::size_t p = 0; p < s_.x.size(); ++p) {
-    const int o = c.owner[p];
-    if (o == SphereCarving::kRemoved) continue;
-    if (o >= 0) {
-      boundary_.push_back(t.x.size());
-      // the body frame: the lab offset rotated back by the sphere's orientation at start
-      const std::array<double, 4>& q = sp_.orientation[o];
-      const Eigen::Quaterniond qe(q[0], q[1], q[2], q[3]);
-      offset_.push_back(qe.conjugate() * c.offset[p]);
-    } else {
-      offset_.push_back(Vec3::Zero());
-    }
-    t.x.push_back(s_.x[p]);
-    t.v.push_back(s_.v[p]);
-    if (!s_.wall.empty()) t.wall.push_back(o >= 0 ? -1 : s_.wall[p]);
-    t.sphere.push_back(o >= 0 ? o : -1);
-  }
-  // offsets only for the boundary particles, in boundary_ order
-  std::vector<Vec3> off;
-  for (std::size_t i : boundary_) off.push_back(offset_[i]);
-  offset_ = std::move(off);
-  t.bodies.resize(sp_.size());
-  s_ = std::move(t);
 }
 
 }  // namespace sphlub
