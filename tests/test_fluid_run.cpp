@@ -168,6 +168,52 @@ TEST(FluidScene, TimeStepCriteria) {
   EXPECT_NEAR(w.derived().c, 10.0, 1e-12);
 }
 
+// `describe` does not build the particles (issue 18: 15.7 s and 1.7 GB for a 1.8e6-particle
+// scene): FluidRun::Build::kDescribe derives the same counts, reference density, sound speed and
+// time step as the run's set-up, which builds and carves the lattice, over scenes that cover
+// walls or none, spheres (near the walls, with a fluid gap that reaches the wall layers, a thin
+// shell) or none, and a body force.
+TEST(FluidScene, DescribeDerivesWithoutParticles) {
+  const std::vector<std::pair<const char*, std::vector<std::string>>> cases = {
+      {"sph_couette", {}},
+      {"sph_poiseuille", {}},
+      {"sph_taylor_green", {}},
+      {"sph_couette", {"fluid.kernel=wendland_c2", "fluid.eos=tait"}},
+      {"sph_suspension", {"box.length=[7.0, 7.0, 7.0]", "spheres.phi=0.2", "spheres.seed=3"}},
+      {"sph_suspension",
+       {"box.length=[7.0, 7.0, 7.0]", "spheres.phi=0.3", "spheres.seed=5", "spheres.min_gap=0.02",
+        "fluid.sphere_fluid_gap=0.3", "fluid.sphere_shell=0.4"}},
+      {"sph_suspension",
+       {"box.length=[6.5, 7.0, 7.5]", "spheres.phi=0.25", "spheres.seed=8",
+        "fluid.body_force=[0.01, 0.0, 0.0]"}},
+  };
+  for (const auto& [name, sets] : cases) {
+    SCOPED_TRACE(std::string(name) + (sets.empty() ? "" : " " + sets[0]));
+    const Scene sc = load_scene(name, sets);
+    const FluidRun full(sc), desc(sc, FluidRun::Build::kDescribe);
+    const FluidDerived &a = full.derived(), &b = desc.derived();
+    EXPECT_TRUE(desc.state().x.empty());  // no particles built
+    EXPECT_FALSE(a.force_limit_from_body_force);
+    EXPECT_TRUE(b.force_limit_from_body_force);
+    EXPECT_EQ(a.n_fluid, b.n_fluid);
+    EXPECT_EQ(a.n_wall, b.n_wall);
+    EXPECT_EQ(a.n_spheres, b.n_spheres);
+    EXPECT_EQ(a.n_boundary, b.n_boundary);
+    EXPECT_EQ(a.rho_ref, b.rho_ref);  // the same sum in the same order: bit for bit
+    EXPECT_EQ(a.c, b.c);
+    EXPECT_EQ(a.dt_sound, b.dt_sound);
+    EXPECT_EQ(a.dt_viscous, b.dt_viscous);
+    // the body force bounds the initial acceleration from below (interior particles feel g
+    // alone at t = 0), so describe's force limit is the longer one, up to round-off
+    EXPECT_GE(b.dt_force, a.dt_force * (1.0 - 1e-9));
+    if (a.dt_force > std::min(a.dt_sound, a.dt_viscous)) {
+      EXPECT_EQ(a.dt, b.dt);
+      EXPECT_EQ(a.steps, b.steps);
+    }
+    EXPECT_THROW(FluidRun(sc, FluidRun::Build::kDescribe).run(nullptr), std::logic_error);
+  }
+}
+
 // fluid.reynolds sets rho = Re_p eta0 / (gdot a^2) from the nominal rate, so a rate sweep keeps
 // Re_p without a hand-computed density per rate
 TEST(FluidScene, ReynoldsSetsTheDensity) {

@@ -188,7 +188,7 @@ int cmd_run(const RunOptions& o) {
 int cmd_describe(const std::string& scene_path, const std::vector<std::string>& sets) {
   Scene sc = load_scene(scene_path, sets);
   if (sc.fluid.enabled) {
-    std::cout << FluidRun(sc).describe_text();
+    std::cout << FluidRun(sc, FluidRun::Build::kDescribe).describe_text();
     return 0;
   }
   Simulation sim(sc);

@@ -42,10 +42,21 @@ FluidLattice build_fluid_lattice(const FluidLatticeSpec& spec);
 
 // Number density sum_j W(r_ij) (self term included) at the interior fluid particle of column 0
 // half way up: the reference density of a fluid that starts at p = p_b. One particle's kernel
-// sum over the lattice (no pair list, which at production sizes would cost more memory than the
-// run). `kernel`: "quintic" | "wendland_c2", smoothing length h.
-double lattice_number_density(const FluidLattice& lat, long wall_layers, const std::string& kernel,
-                              double h);
+// sum over the lattice points, generated in the lattice's order without storing them (no pair
+// list or particle array, which at production sizes would cost more memory than the run; the
+// sum is the same as over build_fluid_lattice's particles, bit for bit). `kernel`: "quintic" |
+// "wendland_c2", smoothing length h.
+double lattice_number_density(const FluidLatticeSpec& spec, const std::string& kernel, double h);
+
+// The particle counts the set-up will have (fluid, wall, sphere boundary) without building the
+// lattice: only the lattice points within reach of a sphere are generated and carved
+// (carve_fluid_lattice's rule), so `describe` of a scene of millions of particles costs the
+// spheres' neighbourhoods, not the box.
+struct LatticeCounts {
+  long fluid = 0, wall = 0, boundary = 0;
+};
+LatticeCounts count_fluid_lattice(const FluidLatticeSpec& spec, const Spheres& spheres,
+                                  double shell, double fluid_gap);
 
 // The spheres cut from the lattice (boundary/sphere_lattice.hpp, spheres in scene coordinates):
 // lattice points within `shell` below a surface become its boundary particles, deeper ones and

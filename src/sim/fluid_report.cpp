@@ -55,7 +55,11 @@ std::vector<std::pair<std::string, std::string>> FluidRun::derived_rows() const 
   r.push_back({"V_w (wall speed) [a/t0]", g(d.wall_speed)});
   r.push_back({"dt limit, sound 0.25 h/c [t0]", g(d.dt_sound)});
   r.push_back({"dt limit, viscous 0.125 rho h^2/eta [t0]", g(d.dt_viscous)});
-  r.push_back({"dt limit, force 0.25 sqrt(h/|a|max) at t = 0 [t0]", g(d.dt_force)});
+  if (d.force_limit_from_body_force)
+    r.push_back({"dt limit, force 0.25 sqrt(h/|g|): body force only, the run's may be shorter [t0]",
+                 g(d.dt_force)});
+  else
+    r.push_back({"dt limit, force 0.25 sqrt(h/|a|max) at t = 0 [t0]", g(d.dt_force)});
   r.push_back({"dt used [t0]", g(d.dt)});
   r.push_back({"steps", fmt::format("{}", d.steps)});
   r.push_back({"run time [t0]", g(d.run_time)});

@@ -9,6 +9,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <variant>
 
 #include "core/constants.hpp"
@@ -122,6 +123,7 @@ void FluidRun::advance_to(double t) {
 }
 
 void FluidRun::start() {
+  if (!solver_) throw std::logic_error("a FluidRun built for describe has no particles to run");
   rs_.res.series.push_back(sample());
 }
 

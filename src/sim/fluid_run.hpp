@@ -49,6 +49,9 @@ struct FluidDerived : RunLength {
   double dt_sound = 0.0, dt_viscous = 0.0, dt_force = 0.0;  // the three criteria (physics.md 2.6)
   double run_time = 0.0;
   double reynolds = 0.0, mach = 0.0;  // u_ref L / nu (L = L_z with walls, L_x without), u_ref / c
+  // describe without particles: dt_force is 0.25 sqrt(h/|g|) from the body force alone (the
+  // run's, from the initial accelerations, can only be shorter)
+  bool force_limit_from_body_force = false;
   FluidFlow flow = FluidFlow::kNone;
   std::string flow_name;  // e.g. "plane Couette start-up (series solution)"
 };
@@ -118,7 +121,11 @@ struct FluidRunState {
 
 class FluidRun final : public Run {
  public:
-  explicit FluidRun(const Scene& scene);
+  // kParticles: ready to run. kDescribe: the derived quantities only, for `describe` (no
+  // particles, no solver: the counts from setup/fluid_lattice's count_fluid_lattice, the force
+  // criterion from the body force alone); such a FluidRun cannot be run.
+  enum class Build { kParticles, kDescribe };
+  explicit FluidRun(const Scene& scene, Build build = Build::kParticles);
   ~FluidRun() override;
 
   const FluidDerived& derived() const { return d_; }

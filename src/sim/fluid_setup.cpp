@@ -20,7 +20,7 @@ namespace sphlub {
 
 FluidRun::~FluidRun() = default;
 
-FluidRun::FluidRun(const Scene& scene) : Run(scene) {
+FluidRun::FluidRun(const Scene& scene, Build build) : Run(scene) {
   const std::string& file = scene_.name;
   const FluidSceneParams& f = scene_.fluid;
   if (!f.enabled) throw InputError(file, "fluid.enabled", "not a fluid scene");
@@ -118,9 +118,7 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
   spec.initial_speed = f.initial_speed;
   spec.gdot = d.gdot;
   spec.nu = d.nu;
-  FluidLattice lat = build_fluid_lattice(spec);
-  z_offset_ = lat.z_offset;
-  const Box box = lat.box;
+  z_offset_ = d.wall_layers * f.dx;  // as the lattice's
 
   FluidParams fp;
   fp.model = f.model;
@@ -142,44 +140,56 @@ FluidRun::FluidRun(const Scene& scene) : Run(scene) {
   }
   // the lattice's own number density (an interior fluid particle) is the reference, so the
   // fluid starts at p = p_b
-  d.rho_ref = fp.mass * lattice_number_density(lat, d.wall_layers, f.kernel, d.h);
+  d.rho_ref = fp.mass * lattice_number_density(spec, f.kernel, d.h);
   fp.eos.rho_ref = d.rho_ref;
-  if (with_spheres) {  // after the reference density: on the full lattice
-    BoundaryParticles bp = carve_fluid_lattice(
-        lat, sp_, f.sphere_shell > 0.0 ? f.sphere_shell : d.support, f.sphere_fluid_gap);
-    boundary_ = std::move(bp.index);
-    offset_ = std::move(bp.offset);
-  }
-  s_ = std::move(lat.state);
-  for (std::size_t i = 0; i < s_.x.size(); ++i)
-    (s_.is_sphere(i) ? d.n_boundary : s_.is_wall(i) ? d.n_wall : d.n_fluid) += 1;
-  if (f.kernel == "quintic")
-    solver_ =
-        std::make_unique<Solver>(std::in_place_index<0>, fp,
-                                 QuinticSpline(d.support / QuinticSpline::kSupportInH), box, f.dx);
-  else
-    solver_ = std::make_unique<Solver>(std::in_place_index<1>, fp,
-                                       WendlandC2(d.support / WendlandC2::kSupportInH), box, f.dx);
-  box_ = box;
-  if (with_spheres) {
-    geo_ = geo;
-    coupling_ = std::make_shared<SphCoupling>();
-    ff_.effects = scene_.effects;
-    ff_.effects.push_back(coupling_);
-    lub_ = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
-    integ_ = std::make_unique<Integrator>(scene_.integrator);
-    snl_ = std::make_unique<VerletList>(
-        std::max(2.0 * sp_.max_radius() + ff_.max_gap_cutoff(), 1e-9), scene_.neighbor.skin);
-    snl_->update(geo_.box, sp_.x, true);
-    Integrator::evaluate_all(geo_, sp_, ff_, snl_->pairs());
-    prescribed_ = scene_.spheres.motion == "prescribed";
-    place_boundary();
-  }
-  solver_->visit([&](auto& sph) { sph.accelerations(s_, acc_); });
+  const double shell = f.sphere_shell > 0.0 ? f.sphere_shell : d.support;
 
   // time step (physics.md 2.6; Morris, Fox & Zhu 1997)
-  const DtCriteria crit =
-      solver_->visit([&](auto& sph) { return sph.dt_criteria(d.c, d.rho, acc_); });
+  DtCriteria crit;
+  if (build == Build::kDescribe) {
+    // the counts without the particles; the force criterion from the body force alone (the
+    // initial pair forces need the particles: FluidDerived::force_limit_from_body_force)
+    const LatticeCounts n = count_fluid_lattice(spec, sp_, shell, f.sphere_fluid_gap);
+    d.n_fluid = n.fluid;
+    d.n_wall = n.wall;
+    d.n_boundary = n.boundary;
+    d.force_limit_from_body_force = true;
+    crit = dt_criteria_for(d.h, d.c, d.rho, d.eta, f.model.body_force.norm());
+  } else {
+    FluidLattice lat = build_fluid_lattice(spec);
+    if (with_spheres) {  // after the reference density: on the full lattice
+      BoundaryParticles bp = carve_fluid_lattice(lat, sp_, shell, f.sphere_fluid_gap);
+      boundary_ = std::move(bp.index);
+      offset_ = std::move(bp.offset);
+    }
+    s_ = std::move(lat.state);
+    for (std::size_t i = 0; i < s_.x.size(); ++i)
+      (s_.is_sphere(i) ? d.n_boundary : s_.is_wall(i) ? d.n_wall : d.n_fluid) += 1;
+    box_ = lat.box;
+    if (f.kernel == "quintic")
+      solver_ = std::make_unique<Solver>(std::in_place_index<0>, fp,
+                                         QuinticSpline(d.support / QuinticSpline::kSupportInH),
+                                         box_, f.dx);
+    else
+      solver_ = std::make_unique<Solver>(
+          std::in_place_index<1>, fp, WendlandC2(d.support / WendlandC2::kSupportInH), box_, f.dx);
+    if (with_spheres) {
+      geo_ = geo;
+      coupling_ = std::make_shared<SphCoupling>();
+      ff_.effects = scene_.effects;
+      ff_.effects.push_back(coupling_);
+      lub_ = dynamic_cast<const Lubrication*>(ff_.find("lubrication"));
+      integ_ = std::make_unique<Integrator>(scene_.integrator);
+      snl_ = std::make_unique<VerletList>(
+          std::max(2.0 * sp_.max_radius() + ff_.max_gap_cutoff(), 1e-9), scene_.neighbor.skin);
+      snl_->update(geo_.box, sp_.x, true);
+      Integrator::evaluate_all(geo_, sp_, ff_, snl_->pairs());
+      prescribed_ = scene_.spheres.motion == "prescribed";
+      place_boundary();
+    }
+    solver_->visit([&](auto& sph) { sph.accelerations(s_, acc_); });
+    crit = solver_->visit([&](auto& sph) { return sph.dt_criteria(d.c, d.rho, acc_); });
+  }
   d.dt_sound = crit.sound;
   d.dt_viscous = crit.viscous;
   d.dt_force = crit.force;

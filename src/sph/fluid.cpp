@@ -218,11 +218,7 @@ DtCriteria SphFluid<Kernel>::dt_criteria(double c, double rho, const std::vector
   const double h = k_.h();
   double amax = 0.0;
   for (const Vec3& a : acc) amax = std::max(amax, a.norm());
-  DtCriteria dt;
-  dt.sound = 0.25 * h / c;
-  dt.viscous = 0.125 * h * h * rho / p_.eta;
-  dt.force = amax > 0.0 ? 0.25 * std::sqrt(h / amax) : std::numeric_limits<double>::infinity();
-  return dt;
+  return dt_criteria_for(h, c, rho, p_.eta, amax);
 }
 
 template <class Kernel>

@@ -92,6 +92,15 @@ struct DtCriteria {
   double sound = 0.0, viscous = 0.0, force = 0.0;
   double min() const { return std::min(std::min(sound, viscous), force); }
 };
+// The criteria for smoothing length h, sound speed c, density rho, shear viscosity eta and the
+// largest acceleration a_max.
+inline DtCriteria dt_criteria_for(double h, double c, double rho, double eta, double a_max) {
+  DtCriteria dt;
+  dt.sound = 0.25 * h / c;
+  dt.viscous = 0.125 * h * h * rho / eta;
+  dt.force = a_max > 0.0 ? 0.25 * std::sqrt(h / a_max) : std::numeric_limits<double>::infinity();
+  return dt;
+}
 
 template <class Kernel>
 class SphFluid {
