@@ -17,6 +17,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "io/hdf5_file.hpp"
 #include "io/output_files.hpp"
 #include "io/scene.hpp"
 #include "io/sphere_files.hpp"
@@ -562,6 +563,21 @@ TEST(Reliability, CheckpointsAreCheckedOnLoad) {
     EXPECT_NE(load_error(path).find("outside the scene's box"), std::string::npos)
         << load_error(path);
   }
+  for (const char* attr : {"format", "mode"}) {
+    // a variable-length string where checkpoints store fixed-length ones (issue 18: reading a
+    // corrupt variable-length string's heap reference can crash libhdf5 itself): refused unread
+    write_checkpoint(path, *stopped(sc, build_spheres(sc)));
+    {
+      h5::File f(path, h5::File::Mode::kReadWrite);
+      EXPECT_FALSE(f.attr_is_variable_string("/", attr));
+      const std::string value = f.read_attr_string("/", attr, false);
+      f.write_attr("/", attr, value);  // the same text, variable-length
+      EXPECT_TRUE(f.attr_is_variable_string("/", attr));
+    }
+    const std::string e = load_error(path);
+    EXPECT_NE(e.find(std::string("'") + attr + "'"), std::string::npos) << e;
+    EXPECT_NE(e.find("variable-length"), std::string::npos) << e;
+  }
 }
 
 TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
@@ -571,9 +587,14 @@ TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
   // hdf5_metadata_huge_alloc.h5 (2026-12-23): corrupt metadata on which libhdf5 itself asks for
   // 1.8e19 bytes (H5C_protect; an ASan abort in the fuzz build); in a normal build the malloc
   // fails inside HDF5 and the open is refused.
+  // The files were found with checkpoint format 1; tests/data/bad_checkpoints/upgrade_format.py
+  // rewrote their 'format' for format 2 (fixed-length), so that each still reaches the reader it
+  // is a case for (attr_vlen_array.h5 now stops earlier: a variable-length string is refused
+  // unread).
   const fs::path dir = fs::path(SPHLUB_SOURCE_DIR) / "tests/data/bad_checkpoints";
   int n = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".h5") continue;  // upgrade_format.py
     ++n;
     EXPECT_THROW(restart_run(entry.path().string()), InputError) << entry.path().filename();
   }

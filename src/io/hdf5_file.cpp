@@ -224,7 +224,17 @@ bool File::has_attr(const std::string& object, const std::string& name) const {
          H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
-std::string File::read_attr_string(const std::string& object, const std::string& name) const {
+bool File::attr_is_variable_string(const std::string& object, const std::string& name) const {
+  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
+                           H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  Handle type{H5Aget_type(a.id), H5Tclose};
+  return H5Tget_class(type.id) == H5T_STRING && H5Tis_variable_str(type.id) > 0;
+}
+
+std::string File::read_attr_string(const std::string& object, const std::string& name,
+                                   bool variable_ok) const {
   Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
                            H5P_DEFAULT),
            H5Aclose};
@@ -237,6 +247,9 @@ std::string File::read_attr_string(const std::string& object, const std::string&
       fail(object, "attribute '" + name + "' is not a single string");
   }
   if (H5Tis_variable_str(type.id) > 0) {
+    if (!variable_ok)
+      fail(object, "attribute '" + name +
+                       "' is a variable-length string; this file's strings are fixed-length");
     char* p = nullptr;
     Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
     H5Tset_size(mem.id, H5T_VARIABLE);
@@ -313,6 +326,22 @@ void File::write_attr(const std::string& object, const std::string& name,
   std::vector<const char*> ptrs;
   for (const std::string& v : values) ptrs.push_back(v.c_str());
   H5Awrite(a.id, type.id, ptrs.data());
+}
+
+void File::write_attr_fixed(const std::string& object, const std::string& name,
+                            const std::string& value) {
+  if (!exists(object)) make_group(object);
+  Handle type{H5Tcopy(H5T_C_S1), H5Tclose};
+  H5Tset_size(type.id, std::max<std::size_t>(value.size(), 1));
+  H5Tset_strpad(type.id, H5T_STR_NULLPAD);
+  Handle space{H5Screate(H5S_SCALAR), H5Sclose};
+  H5Adelete_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT);
+  Handle a{H5Acreate_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), type.id,
+                             space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Aclose};
+  if (a.id < 0) fail(object, "cannot create attribute '" + name + "'");
+  const std::string buf = value.empty() ? std::string(1, '\0') : value;
+  H5Awrite(a.id, type.id, buf.data());
 }
 
 void File::write_string(const std::string& dataset, const std::string& text) {

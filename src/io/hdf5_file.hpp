@@ -29,7 +29,12 @@ class File {
   void write(const std::string& dataset, const std::vector<std::int64_t>& data,
              const std::vector<std::size_t>& dims);
   void write(const std::string& dataset, const std::vector<Vec3>& data);  // n x 3
+  // a variable-length UTF-8 string (what h5py returns as str: H5MD trajectories)
   void write_attr(const std::string& object, const std::string& name, const std::string& value);
+  // a fixed-length, null-padded string (checkpoints: read back without HDF5's variable-length
+  // machinery, which a corrupt file can crash)
+  void write_attr_fixed(const std::string& object, const std::string& name,
+                        const std::string& value);
   void write_attr(const std::string& object, const std::string& name, double value);
   void write_attr_int(const std::string& object, const std::string& name, std::int64_t value);
   void write_attr(const std::string& object, const std::string& name,
@@ -60,10 +65,15 @@ class File {
   std::vector<std::int64_t> read_int(const std::string& dataset,
                                      std::vector<std::size_t>* dims = nullptr) const;
   std::vector<Vec3> read_vec3(const std::string& dataset) const;
-  std::string read_attr_string(const std::string& object, const std::string& name) const;
+  // `variable_ok` = false refuses a variable-length string before reading it (InputError):
+  // files that sphlub writes fixed-length (checkpoints) need no trust in a heap reference.
+  std::string read_attr_string(const std::string& object, const std::string& name,
+                               bool variable_ok = true) const;
   std::string read_string(const std::string& dataset) const;  // as written by write_string
   double read_attr_double(const std::string& object, const std::string& name) const;
   bool has_attr(const std::string& object, const std::string& name) const;
+  // Whether attribute `name` (which must exist) is a variable-length string (nothing is read).
+  bool attr_is_variable_string(const std::string& object, const std::string& name) const;
 
  private:
   [[noreturn]] void fail(const std::string& object, const std::string& what) const;

@@ -19,7 +19,7 @@ namespace sphlub {
 
 namespace {
 
-constexpr const char* kFormat = "sphlub checkpoint 1";
+constexpr const char* kFormat = "sphlub checkpoint 2";  // 2: fixed-length string attributes
 
 std::vector<double> flat(const std::vector<Mat3>& m) {
   std::vector<double> out;
@@ -250,9 +250,11 @@ void write_checkpoint(const std::string& path, const Run& run) {
   const std::string tmp = path + ".tmp";
   {
     h5::File f(tmp, h5::File::Mode::kTruncate);
-    f.write_attr("/", "format", std::string(kFormat));
-    f.write_attr("/", "sphlub_version", std::string(SPHLUB_VERSION));
-    f.write_attr("/", "mode", std::string(run.mode()));
+    // fixed-length strings: the loader refuses variable-length ones unread (a corrupt heap
+    // reference can crash libhdf5 itself)
+    f.write_attr_fixed("/", "format", std::string(kFormat));
+    f.write_attr_fixed("/", "sphlub_version", std::string(SPHLUB_VERSION));
+    f.write_attr_fixed("/", "mode", std::string(run.mode()));
     f.write_string("/scene/text", run.scene().source_text);
     f.write_string("/scene/name", run.scene().name);
     f.write_string("/scene/directory", run.scene().directory);
@@ -348,7 +350,15 @@ std::unique_ptr<Run> restart_run(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "--restart", "is a directory: give the checkpoint file (checkpoint.h5)");
   const h5::File f(path, h5::File::Mode::kRead);
-  if (!f.has_attr("/", "format") || f.read_attr_string("/", "format") != kFormat)
+  if (!f.has_attr("/", "format"))
+    throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
+  if (f.attr_is_variable_string("/", "format"))
+    throw InputError(path, "format",
+                     "a variable-length string: not a checkpoint of this sphlub (format 1, "
+                     "sphlub before 2026-12-24, stored such strings; restart it with the version "
+                     "that wrote it, or rerun)");
+  const std::string format = f.read_attr_string("/", "format", false);
+  if (format != kFormat)
     throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
   Scene sc = parse_scene(f.read_string("/scene/text"), f.read_string("/scene/name"),
                          f.read_string("/scene/directory"));
@@ -362,10 +372,10 @@ std::unique_ptr<Run> restart_run(const std::string& path) {
     check_spheres(path, sc, spheres, sphere_density(sc));
     run = std::make_unique<Simulation>(sc, std::move(spheres));
   }
-  if (f.has_attr("/", "mode") && f.read_attr_string("/", "mode") != run->mode())
+  if (f.has_attr("/", "mode") && f.read_attr_string("/", "mode", false) != run->mode())
     throw InputError(path, "mode",
                      fmt::format("the checkpoint says mode '{}', its scene gives '{}'",
-                                 f.read_attr_string("/", "mode"), run->mode()));
+                                 f.read_attr_string("/", "mode", false), run->mode()));
   const double steps = f.read_attr_double("/clock", "steps");
   const double time = f.read_attr_double("/clock", "time");
   const long planned = run->planned_steps();
