@@ -15,6 +15,22 @@ foreach(src ${SPHLUB_BENCH_SOURCES})
   if(OpenMP_CXX_FOUND)
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)  # the SPH benchmarks set threads
   endif()
+  if(name STREQUAL "bench_production")
+    # the sheared states of bench/make_states.sh (not committed; `make bench_states`); the smoke
+    # test below makes tiny ones
+    target_compile_definitions(${name} PRIVATE
+      SPHLUB_BENCH_STATES_DEFAULT="${CMAKE_BINARY_DIR}/bench_states")
+    add_test(NAME bench_states_tiny COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_states.sh --tiny
+      ${CMAKE_BINARY_DIR}/bench_states_tiny $<TARGET_FILE:sphlub>)
+    set_tests_properties(bench_states_tiny PROPERTIES FIXTURES_SETUP bench_states_tiny
+      LABELS bench_smoke)
+    add_test(NAME smoke_${name} COMMAND ${name} --benchmark_min_time=0.01
+      --benchmark_filter=LubricationDynamics|phi0.4_L8)
+    set_tests_properties(smoke_${name} PROPERTIES LABELS bench_smoke
+      FIXTURES_REQUIRED bench_states_tiny
+      ENVIRONMENT SPHLUB_BENCH_STATES=${CMAKE_BINARY_DIR}/bench_states_tiny)
+    continue()
+  endif()
   # Smoke run so the benchmarks keep working (speed is never asserted).
   set(smoke_filter /1000/)
   if(name STREQUAL "bench_suspension")
@@ -24,3 +40,9 @@ foreach(src ${SPHLUB_BENCH_SOURCES})
     --benchmark_filter=${smoke_filter})
   set_tests_properties(smoke_${name} PROPERTIES LABELS bench_smoke)
 endforeach()
+
+# The production states for bench_production (bench/make_states.sh; minutes): make bench_states
+add_custom_target(bench_states
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_states.sh ${CMAKE_BINARY_DIR}/bench_states
+    $<TARGET_FILE:sphlub>
+  DEPENDS sphlub USES_TERMINAL)

@@ -1,0 +1,144 @@
+// Production-state benchmarks (issue 17): steps of sheared steady states, restarted from the
+// checkpoints bench/make_states.sh writes (default folder build/bench_states, or
+// $SPHLUB_BENCH_STATES), so the timing is that of the steps a study spends its hours on: dense
+// gaps with many implicit sweeps, a developed SPH flow around spheres. The micro benchmarks
+// (bench_lubrication, bench_sph, bench_suspension from t = 0) do not see that cost.
+//
+// Counters, per state:
+//   seconds_per_strain   wall seconds per unit of applied strain (the unit users plan a run in):
+//                        seconds per step / (gdot dt)
+//   items_per_second     particle-steps/s (spheres in LD; fluid + wall + boundary particles in
+//                        SPH), all threads; per_core = that over the OpenMP thread count
+//   LD:  sweeps_per_step, substeps_per_step (the splitting integrator's work), and the shares
+//        of the step: share_explicit (conservative forces at the step's start), share_sweeps
+//        (implicit lubrication sweeps), share_substeps (contacts, limits, drift), share_list
+//   SPH: share_fluid_list, share_fluid_density, share_fluid_forces, share_fluid_other,
+//        share_spheres (their integrator), share_coupling (placing the boundary particles)
+// Speed is reported, never asserted. A state that is missing is skipped with a message naming
+// the script that makes it.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "sim/checkpoint.hpp"
+#include "sim/fluid_run.hpp"
+#include "sim/simulation.hpp"
+
+namespace {
+
+using namespace sphlub;
+
+std::string states_dir() {
+  const char* env = std::getenv("SPHLUB_BENCH_STATES");
+  return env != nullptr ? std::string(env) : std::string(SPHLUB_BENCH_STATES_DEFAULT);
+}
+
+// The run restarted from state `name` (cached: each benchmark continues where the last stopped).
+Run* load(const std::string& name, benchmark::State& state) {
+  static std::map<std::string, std::unique_ptr<Run>> cache;
+  auto& slot = cache[name];
+  if (slot) return slot.get();
+  const std::string path = states_dir() + "/" + name + ".h5";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(
+        ("no state " + path + ": run bench/make_states.sh " + states_dir()).c_str());
+    return nullptr;
+  }
+  slot = restart_run(path);
+  return slot.get();
+}
+
+double threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1.0;
+#endif
+}
+
+void BM_LubricationDynamics(benchmark::State& state, const std::string& name) {
+  Run* run = load(name, state);
+  if (run == nullptr) return;
+  auto& sim = dynamic_cast<Simulation&>(*run);
+  const Integrator::Timings t0 = sim.integrator().timings();
+  double sweeps = 0.0, substeps = 0.0;
+  for (auto _ : state) {
+    const StepStats st = sim.step();
+    sweeps += static_cast<double>(st.sweeps);
+    substeps += static_cast<double>(st.substeps);
+  }
+  const Integrator::Timings& t = sim.integrator().timings();
+  const double steps = static_cast<double>(state.iterations());
+  const double n = static_cast<double>(sim.spheres().size());
+  const Derived& d = sim.derived();
+  state.SetItemsProcessed(static_cast<int64_t>(steps * n));
+  state.counters["spheres"] = n;
+  state.counters["per_core"] = benchmark::Counter(steps * n, benchmark::Counter::kIsRate);
+  state.counters["sweeps_per_step"] = sweeps / steps;
+  state.counters["substeps_per_step"] = substeps / steps;
+  // the strain done over the time taken, inverted
+  state.counters["seconds_per_strain"] = benchmark::Counter(
+      steps * d.gdot * d.dt, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  const double ex = t.explicit_forces - t0.explicit_forces, sw = t.sweeps - t0.sweeps,
+               sb = t.substeps - t0.substeps, nb = t.neighbors - t0.neighbors;
+  const double total = ex + sw + sb + nb;
+  state.counters["share_explicit"] = ex / total;
+  state.counters["share_sweeps"] = sw / total;
+  state.counters["share_substeps"] = sb / total;
+  state.counters["share_list"] = nb / total;
+}
+
+void BM_SphSuspension(benchmark::State& state, const std::string& name) {
+  Run* run = load(name, state);
+  if (run == nullptr) return;
+  auto& fr = dynamic_cast<FluidRun&>(*run);
+  const FluidDerived& d = fr.derived();
+  const double n = static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary);
+  const FluidRun::Timings t0 = fr.timings();
+  for (auto _ : state) fr.step();
+  const FluidRun::Timings& t = fr.timings();
+  auto dt = [&](double FluidRun::Timings::*m) { return t.*m - t0.*m; };
+  const double steps = static_cast<double>(state.iterations());
+  const double nt = threads();
+  state.SetItemsProcessed(static_cast<int64_t>(steps * n));
+  state.counters["particles"] = n;
+  state.counters["spheres"] = static_cast<double>(d.n_spheres);
+  state.counters["threads"] = nt;
+  state.counters["per_core"] = benchmark::Counter(steps * n / nt, benchmark::Counter::kIsRate);
+  state.counters["seconds_per_strain"] = benchmark::Counter(
+      steps * d.gdot * d.dt, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  const double fl = dt(&FluidRun::Timings::fluid), sp = dt(&FluidRun::Timings::spheres),
+               cp = dt(&FluidRun::Timings::coupling);
+  const double total = fl + sp + cp;
+  const double fl_list = dt(&FluidRun::Timings::fluid_neighbors),
+               fl_dens = dt(&FluidRun::Timings::fluid_density),
+               fl_force = dt(&FluidRun::Timings::fluid_forces);
+  state.counters["share_fluid_list"] = fl_list / total;
+  state.counters["share_fluid_density"] = fl_dens / total;
+  state.counters["share_fluid_forces"] = fl_force / total;
+  state.counters["share_fluid_other"] = (fl - fl_list - fl_dens - fl_force) / total;
+  state.counters["share_spheres"] = sp / total;
+  state.counters["share_coupling"] = cp / total;
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi0 .4_L16, std::string("ld_phi0.4_L16"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SphSuspension, phi0 .4_L8, std::string("sph_phi0.4_L8"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SphSuspension, phi0 .4_L16, std::string("sph_phi0.4_L16"))
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_MAIN();
