@@ -587,7 +587,9 @@ TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
   // hdf5_metadata_huge_alloc.h5 (2026-12-23): corrupt metadata on which libhdf5 itself asks for
   // 1.8e19 bytes (H5C_protect; an ASan abort in the fuzz build); in a normal build the malloc
   // fails inside HDF5 and the open is refused.
-  // The files were found with checkpoint format 1; tests/data/bad_checkpoints/upgrade_format.py
+  // run_vector_empty.h5 (2026-12-23, format 2): /run/wall_impulse with 0 values where a 3-vector
+  // belongs (std::out_of_range, exit 1).
+  // The other files were found with checkpoint format 1; tests/data/bad_checkpoints/upgrade_format.py
   // rewrote their 'format' for format 2 (fixed-length), so that each still reaches the reader it
   // is a case for (attr_vlen_array.h5 now stops earlier: a variable-length string is refused
   // unread).
@@ -598,5 +600,5 @@ TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
     ++n;
     EXPECT_THROW(restart_run(entry.path().string()), InputError) << entry.path().filename();
   }
-  EXPECT_EQ(n, 7);
+  EXPECT_EQ(n, 8);
 }

@@ -29,7 +29,12 @@ std::vector<double> flat(const std::vector<Mat3>& m) {
   return out;
 }
 
-std::vector<Mat3> unflat(const std::vector<double>& v) {
+// A stored array of 3x3 tensors (row-major, 9 values each).
+std::vector<Mat3> read_tensors(const h5::File& f, const std::string& dataset) {
+  const std::vector<double> v = f.read_double(dataset);
+  if (v.size() % 9 != 0)
+    throw InputError(f.path(), dataset,
+                     fmt::format("holds {} values, not a whole number of 3x3 tensors", v.size()));
   std::vector<Mat3> out(v.size() / 9);
   for (std::size_t k = 0; k < out.size(); ++k)
     for (int r = 0; r < 3; ++r)
@@ -40,8 +45,12 @@ std::vector<Mat3> unflat(const std::vector<double>& v) {
 std::vector<double> vec(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
 }
-Vec3 vec3(const std::vector<double>& v) {
-  return Vec3(v.at(0), v.at(1), v.at(2));
+// A stored 3-vector.
+Vec3 read_vector(const h5::File& f, const std::string& dataset) {
+  const std::vector<double> v = f.read_double(dataset);
+  if (v.size() != 3)
+    throw InputError(f.path(), dataset, fmt::format("holds {} values, not a 3-vector", v.size()));
+  return Vec3(v[0], v[1], v[2]);
 }
 
 template <class T, class F>
@@ -210,10 +219,10 @@ void read_run_state(const h5::File& f, RunState& rs, bool& started, long& k) {
   rs.stress_n = count("stress_n");
   rs.gap_pairs_seen = static_cast<std::size_t>(count("gap_pairs_seen"));
   rs.fits = count("fits");
-  rs.p0 = vec3(f.read_double(g + "/p0"));
-  rs.wall_impulse = vec3(f.read_double(g + "/wall_impulse"));
+  rs.p0 = read_vector(f, g + "/p0");
+  rs.wall_impulse = read_vector(f, g + "/wall_impulse");
   rs.sig_acc = f.read_double(g + "/sig_acc");
-  rs.stress_acc = unflat(f.read_double(g + "/stress_acc"));
+  rs.stress_acc = read_tensors(f, g + "/stress_acc");
   rs.vx_sum = f.read_double(g + "/vx_sum");
   RunResult& r = rs.res;
   r = RunResult();
