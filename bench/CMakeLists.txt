@@ -25,7 +25,7 @@ foreach(src ${SPHLUB_BENCH_SOURCES})
     set_tests_properties(bench_states_tiny PROPERTIES FIXTURES_SETUP bench_states_tiny
       LABELS bench_smoke)
     add_test(NAME smoke_${name} COMMAND ${name} --benchmark_min_time=0.01
-      --benchmark_filter=LubricationDynamics|phi0.4_L8)
+      --benchmark_filter=LubricationDynamics/phi04_L16|Suspension/phi04_L8)
     set_tests_properties(smoke_${name} PROPERTIES LABELS bench_smoke
       FIXTURES_REQUIRED bench_states_tiny
       ENVIRONMENT SPHLUB_BENCH_STATES=${CMAKE_BINARY_DIR}/bench_states_tiny)

@@ -9,7 +9,8 @@
 //                        seconds per step / (gdot dt)
 //   items_per_second     particle-steps/s (spheres in LD; fluid + wall + boundary particles in
 //                        SPH), all threads; per_core = that over the OpenMP thread count
-//   LD:  sweeps_per_step, substeps_per_step (the splitting integrator's work), and the shares
+//   LD:  sweeps_per_step (global_implicit: conjugate-gradient iterations), substeps_per_step (the
+//   splitting integrator's work), and the shares
 //        of the step: share_explicit (conservative forces at the step's start), share_sweeps
 //        (implicit lubrication sweeps), share_substeps (contacts, limits, drift), share_list
 //   SPH: share_fluid_list, share_fluid_density, share_fluid_forces, share_fluid_other,
@@ -41,12 +42,13 @@ std::string states_dir() {
   return env != nullptr ? std::string(env) : std::string(SPHLUB_BENCH_STATES_DEFAULT);
 }
 
-// The run restarted from state `name` (cached: each benchmark continues where the last stopped).
+// The run restarted from state `name` (cached: each benchmark continues where the last stopped;
+// "name#tag" is a second copy of the same state).
 Run* load(const std::string& name, benchmark::State& state) {
   static std::map<std::string, std::unique_ptr<Run>> cache;
   auto& slot = cache[name];
   if (slot) return slot.get();
-  const std::string path = states_dir() + "/" + name + ".h5";
+  const std::string path = states_dir() + "/" + name.substr(0, name.find('#')) + ".h5";
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(
         ("no state " + path + ": run bench/make_states.sh " + states_dir()).c_str());
@@ -64,10 +66,25 @@ double threads() {
 #endif
 }
 
-void BM_LubricationDynamics(benchmark::State& state, const std::string& name) {
-  Run* run = load(name, state);
+// `integrator`: the state's own ("") or another integrator.type from the same state (the
+// global backward-Euler solve against the sweeps), optionally with its tolerance after a colon
+// ("global_implicit:1e-6" sets solve_tol, "splitting:1e-3" sweep_tol).
+void BM_LubricationDynamics(benchmark::State& state, const std::string& name,
+                            const std::string& integrator) {
+  Run* run = load(name + (integrator.empty() ? "" : "#" + integrator), state);
   if (run == nullptr) return;
   auto& sim = dynamic_cast<Simulation&>(*run);
+  if (!integrator.empty()) {
+    IntegratorParams p = sim.integrator().params();
+    const std::size_t colon = integrator.find(':');
+    p.type = integrator.substr(0, colon);
+    if (colon != std::string::npos)
+      (p.type == "global_implicit" ? p.solve_tol : p.sweep_tol) =
+          std::stod(integrator.substr(colon + 1));
+    const long sweeps = sim.integrator().sweep_count();
+    sim.integrator() = Integrator(p);
+    sim.integrator().set_sweep_count(sweeps);
+  }
   const Integrator::Timings t0 = sim.integrator().timings();
   double sweeps = 0.0, substeps = 0.0;
   for (auto _ : state) {
@@ -131,13 +148,37 @@ void BM_SphSuspension(benchmark::State& state, const std::string& name) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_LubricationDynamics, phi0 .4_L16, std::string("ld_phi0.4_L16"))
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L16, std::string("ld_phi0.4_L16"), std::string())
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_SphSuspension, phi0 .4_L8, std::string("sph_phi0.4_L8"))
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L16_global, std::string("ld_phi0.4_L16"),
+                  std::string("global_implicit"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_SphSuspension, phi0 .4_L16, std::string("sph_phi0.4_L16"))
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L32, std::string("ld_phi0.4_L32"), std::string())
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+// the seed's box: the sweeps and the global solve at a few tolerances (accuracy against time)
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L32_sweeps_tol1em3, std::string("ld_phi0.4_L32"),
+                  std::string("splitting:1e-3"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L32_global, std::string("ld_phi0.4_L32"),
+                  std::string("global_implicit"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L32_global_tol1em6, std::string("ld_phi0.4_L32"),
+                  std::string("global_implicit:1e-6"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_LubricationDynamics, phi04_L32_global_tol1em4, std::string("ld_phi0.4_L32"),
+                  std::string("global_implicit:1e-4"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SphSuspension, phi04_L8, std::string("sph_phi0.4_L8"))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_SphSuspension, phi04_L16, std::string("sph_phi0.4_L16"))
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

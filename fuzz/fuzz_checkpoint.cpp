@@ -15,12 +15,23 @@
 #include <cstdint>
 #include <string>
 
+#include "core/error.hpp"
 #include "fuzz_common.hpp"
+#include "io/file_seal.hpp"
 #include "sim/checkpoint.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = sphlub_fuzz::scratch_path(".h5");
   sphlub_fuzz::write_scratch(path, data, size);
+  // Sealed afresh (io/file_seal.hpp), so that the mutations reach the readers behind the
+  // checksum gate instead of stopping at it. Without the gate libhdf5 itself can crash on
+  // corrupt metadata (tests/data/hdf5_internal/): such findings are libhdf5's; in production
+  // the seal refuses those files unread.
+  try {
+    sphlub::seal_file(path);
+  } catch (const sphlub::InputError&) {
+    return 0;  // shorter than a user block
+  }
   sphlub_fuzz::expect_documented_errors([&] {
     auto run = sphlub::restart_run(path);
     (void)run;

@@ -3,6 +3,7 @@
 // never add energy, the implicit impulse tends to the explicit force for small steps.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <random>
@@ -11,6 +12,7 @@
 #include "effects/lubrication.hpp"
 #include "effects/repulsion.hpp"
 #include "effects/rheology.hpp"
+#include "integrators/global_implicit.hpp"
 #include "integrators/integrator.hpp"
 #include "observables/rheometry.hpp"
 #include "reference/pair_implicit_oracle.hpp"
@@ -229,6 +231,241 @@ TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
       EXPECT_LT((c.s.omega[p.i] - ref.wi).norm(), tol * scale) << dt;
       EXPECT_LT((c.s.v[p.j] - ref.vj).norm(), tol * scale) << dt;
       EXPECT_LT((c.s.omega[p.j] - ref.wj).norm(), tol * scale) << dt;
+    }
+  }
+}
+
+// --- integrator.type = "global_implicit" (integrators/global_implicit.hpp) ---
+
+// A chain of touching spheres (small random gaps), so every sphere is coupled to the next: the
+// global solve has to carry the coupling along, as a dense suspension's clusters do.
+Config chain_config(std::uint64_t seed, bool walls, int n = 8) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Config c;
+  c.geo.box.length = Vec3(30, 30, 30);
+  if (walls) {
+    c.geo.box.periodic = {true, true, false};
+    c.geo.walls.enabled = true;
+    c.geo.walls.speed = 0.7;
+  }
+  Vec3 x(3.0, 15.0, 1.2);
+  for (int k = 0; k < n; ++k) {
+    const double a = k % 3 == 2 ? 0.7 : 1.0;
+    c.s.add(x, a, 0.5, Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), u(rng)));
+    const double next = k % 3 == 1 ? 0.7 : 1.0;
+    Vec3 dir(1.0, 0.3 * u(rng), 0.3 * u(rng) + (walls && k > n / 2 ? 0.0 : 0.5));
+    dir.normalize();
+    x += (a + next + std::pow(10.0, -3.5 + 2.5 * (0.5 + 0.5 * u(rng)))) * dir;
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) c.pairs.push_back({i, j});
+  return c;
+}
+
+ForceField lubrication_field(const std::string& model) {
+  ForceField ff;
+  ff.effects.push_back(std::make_shared<Lubrication>(make_lub(model)));
+  return ff;
+}
+
+// -R U of every prepared contact reproduces compute()'s forces, torques, wall forces and virial:
+// the linear resistance is the same physics, term by term.
+TEST(GlobalImplicit, LinearResistanceIsTheForceLaw) {
+  for (const char* model : {"squeeze", "squeeze+log", "translational", "ball_melrose"}) {
+    for (bool walls : {false, true}) {
+      Config c = chain_config(21, walls);
+      Lubrication lub = make_lub(model);
+      ForceComponent fc;
+      fc.reset(c.s.size());
+      lub.compute(c.geo, c.s, c.pairs, fc);
+      lub.prepare(c.geo, c.s, c.pairs);
+      std::vector<LinearResistance> rs;
+      lub.linear_resistance(c.geo, c.s, rs);
+      ForceComponent lin;
+      lin.reset(c.s.size());
+      for (const LinearResistance& r : rs) {
+        Eigen::Matrix<double, 12, 1> U = Eigen::Matrix<double, 12, 1>::Zero();
+        U << c.s.v[r.i], c.s.omega[r.i], (r.wall ? r.wall_velocity : c.s.v[r.j]),
+            (r.wall ? Vec3::Zero() : c.s.omega[r.j]);
+        const Eigen::Matrix<double, 12, 1> f = -(r.R * U);
+        EXPECT_LT((r.R - r.R.transpose()).norm(), 1e-14 * r.R.norm());  // symmetric
+        using Mat12 = Eigen::Matrix<double, 12, 12>;
+        const double lambda_min =
+            Eigen::SelfAdjointEigenSolver<Mat12>(r.R).eigenvalues().minCoeff();
+        EXPECT_GE(lambda_min, -1e-12 * r.R.norm());  // positive semi-definite
+        lin.force[r.i] += f.segment<3>(0);
+        lin.torque[r.i] += f.segment<3>(3);
+        if (r.wall) {
+          lin.wall_force[r.j] -= f.segment<3>(0);
+        } else {
+          lin.force[r.j] += f.segment<3>(6);
+          lin.torque[r.j] += f.segment<3>(9);
+        }
+        lin.virial += r.d * f.segment<3>(0).transpose();
+      }
+      for (std::size_t i = 0; i < c.s.size(); ++i) {
+        EXPECT_LT((lin.force[i] - fc.force[i]).norm(), 1e-12 * (1.0 + fc.force[i].norm()))
+            << model << " " << i;
+        EXPECT_LT((lin.torque[i] - fc.torque[i]).norm(), 1e-12 * (1.0 + fc.torque[i].norm()))
+            << model << " " << i;
+      }
+      for (int w = 0; w < 2; ++w)
+        EXPECT_LT((lin.wall_force[w] - fc.wall_force[w]).norm(),
+                  1e-12 * (1.0 + fc.wall_force[w].norm()));
+      EXPECT_LT((lin.virial - fc.virial).norm(), 1e-12 * (1.0 + fc.virial.norm()));
+    }
+  }
+}
+
+// On disjoint pairs the global system is one 12 x 12 backward-Euler system per pair: the solve
+// equals reference/pair_implicit_oracle. The solve stops at the backward error tol, so its
+// velocity error is at most about 2 cond(A) tol |U| with cond(A) <= (m_max + dt |R|) / m_min; the
+// oracle's own LU error adds the bound of BallMelroseSweepEqualsDirectOracle.
+TEST(GlobalImplicit, DisjointPairsEqualTheDirectOracle) {
+  const double tol = 1e-14;
+  for (double dt : {1e-6, 1e-3, 1.0}) {
+    Config c = random_config(17, false);
+    const Spheres before = c.s;
+    ForceField ff = lubrication_field("ball_melrose");
+    const auto& lub = static_cast<const Lubrication&>(*ff.effects[0]);
+    GlobalImplicitWorkspace ws;
+    std::vector<ForceComponent> out(1);
+    const GlobalSolveStats st =
+        global_implicit_update(c.geo, c.s, ff, c.pairs, dt, {}, {}, tol, ws, out);
+    EXPECT_TRUE(st.ok) << st.residual;
+    EXPECT_EQ(st.contacts, 6);
+    double u2 = 0.0, m_max = 0.0, m_min = 1e300, r_max = 0.0;
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      u2 += before.v[i].squaredNorm() + before.omega[i].squaredNorm();
+      m_max = std::max({m_max, before.mass[i], before.inertia[i]});
+      m_min = std::min({m_min, before.mass[i], before.inertia[i]});
+    }
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 d = c.geo.box.min_image(before.x[p.i] - before.x[p.j]);
+      const double ai = before.radius[p.i], aj = before.radius[p.j];
+      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
+      r_max = std::max(r_max, (k.sq + k.sh + k.pu) * 4.0 * std::max({1.0, ai * ai, aj * aj}));
+    }
+    const double cond = (m_max + dt * r_max) / m_min;
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 d = c.geo.box.min_image(before.x[p.i] - before.x[p.j]);
+      const double ai = before.radius[p.i], aj = before.radius[p.j];
+      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
+      const PairVelocities ref = ball_melrose_backward_euler(
+          before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j], ai, aj,
+          d.normalized(), k.sq, k.sh, k.pu, dt,
+          {before.v[p.i], before.omega[p.i], before.v[p.j], before.omega[p.j]});
+      const double bound =
+          2.0 * cond * tol * std::sqrt(u2) + 300.0 * 2.2e-16 * cond * (1.0 + std::sqrt(u2));
+      EXPECT_LT((c.s.v[p.i] - ref.vi).norm(), bound) << dt;
+      EXPECT_LT((c.s.omega[p.i] - ref.wi).norm(), bound) << dt;
+      EXPECT_LT((c.s.v[p.j] - ref.vj).norm(), bound) << dt;
+      EXPECT_LT((c.s.omega[p.j] - ref.wj).norm(), bound) << dt;
+    }
+  }
+}
+
+// Coupled chains, no walls: total momentum changes by the residual alone, |dP| <= sqrt(n) tol
+// |b| (each pair's forces cancel), and backward Euler of M dU/dt = -R U with R >= 0 never adds
+// kinetic energy (|U'|_M <= |U|_M), up to the same residual.
+TEST(GlobalImplicit, ConservesMomentumAndNeverAddsEnergy) {
+  const double tol = 1e-12;
+  for (const char* model : {"squeeze", "translational", "ball_melrose"}) {
+    for (double dt : {1e-6, 1e-3, 1.0, 1e3}) {
+      Config c = chain_config(23, false, 10);
+      ForceField ff = lubrication_field(model);
+      const Vec3 p0 = total_momentum(c.s);
+      const double e0 = kinetic_energy(c.s);
+      double b2 = 0.0;  // |b| = |M U|
+      for (std::size_t i = 0; i < c.s.size(); ++i)
+        b2 +=
+            (c.s.mass[i] * c.s.v[i]).squaredNorm() + (c.s.inertia[i] * c.s.omega[i]).squaredNorm();
+      GlobalImplicitWorkspace ws;
+      std::vector<ForceComponent> out(1);
+      const GlobalSolveStats st =
+          global_implicit_update(c.geo, c.s, ff, c.pairs, dt, {}, {}, tol, ws, out);
+      EXPECT_TRUE(st.ok) << model << " " << dt << " " << st.residual;
+      EXPECT_GE(st.contacts, 9);
+      // the true residual r = b - A U' it reports: dP = -sum_i r_v,i (round-off aside)
+      const double dp_bound = std::sqrt(static_cast<double>(c.s.size())) * st.residual_norm;
+      (void)b2;
+      EXPECT_LE(st.residual, tol);
+      EXPECT_LT((total_momentum(c.s) - p0).norm(), 2.0 * dp_bound + 1e-14 * (1.0 + p0.norm()))
+          << model << " " << dt;
+      EXPECT_LE(kinetic_energy(c.s), e0 * (1.0 + 1e-9)) << model << " " << dt;
+      // the forces it reports balance too
+      Vec3 sum = Vec3::Zero();
+      for (const Vec3& f : out[0].force) sum += f;
+      EXPECT_LT(sum.norm() * dt, 2.0 * dp_bound + 1e-14 * (1.0 + p0.norm())) << model << " " << dt;
+    }
+  }
+}
+
+// For a step much shorter than m / R, the mean force of the step is the explicit force law at
+// the start (the global solve's O(dt R / m) correction is 1e-4 relative at most here).
+TEST(GlobalImplicit, SmallStepForceMatchesExplicit) {
+  for (const char* model : {"squeeze", "translational", "ball_melrose"}) {
+    for (bool walls : {false, true}) {
+      Config c = chain_config(13, walls);
+      Lubrication lub = make_lub(model);
+      ForceComponent exp_f;
+      exp_f.reset(c.s.size());
+      lub.compute(c.geo, c.s, c.pairs, exp_f);
+      ForceField ff = lubrication_field(model);
+      GlobalImplicitWorkspace ws;
+      std::vector<ForceComponent> out(1);
+      Spheres s2 = c.s;
+      global_implicit_update(c.geo, s2, ff, c.pairs, 1e-10, {}, {}, 1e-14, ws, out);
+      for (std::size_t i = 0; i < c.s.size(); ++i) {
+        EXPECT_LT((out[0].force[i] - exp_f.force[i]).norm(), 1e-4 * (1.0 + exp_f.force[i].norm()))
+            << model << i;
+        EXPECT_LT((out[0].torque[i] - exp_f.torque[i]).norm(),
+                  1e-4 * (1.0 + exp_f.torque[i].norm()));
+      }
+      for (int w = 0; w < 2; ++w)
+        EXPECT_LT((out[0].wall_force[w] - exp_f.wall_force[w]).norm(),
+                  1e-4 * (1.0 + exp_f.wall_force[w].norm()));
+    }
+  }
+}
+
+// Pairs pushed together by a held force F = 1 from rest: backward Euler gives the relative
+// normal velocity -dt / (m_r + dt zeta) exactly, which tends to the overdamped approach speed
+// -1 / zeta (zeta = a_sq(h)) whatever dt zeta / m_r (up to 1e8 here): the force enters the
+// right-hand side, so the stiff limit is right.
+TEST(GlobalImplicit, OverdampedApproachUnderAForce) {
+  for (double dt : {1e-3, 1.0, 1e3}) {
+    Config c = random_config(29, false);
+    for (std::size_t i = 0; i < c.s.size(); ++i) {
+      c.s.v[i].setZero();
+      c.s.omega[i].setZero();
+    }
+    std::vector<Vec3> kf(c.s.size(), Vec3::Zero()), kt(c.s.size(), Vec3::Zero());
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 n = c.geo.box.min_image(c.s.x[p.i] - c.s.x[p.j]).normalized();
+      kf[p.i] = -n;  // push i towards j with F = 1
+      kf[p.j] = n;
+    }
+    ForceField ff = lubrication_field("squeeze");
+    const auto& lub = static_cast<const Lubrication&>(*ff.effects[0]);
+    GlobalImplicitWorkspace ws;
+    std::vector<ForceComponent> out(1);
+    Spheres s = c.s;
+    global_implicit_update(c.geo, s, ff, c.pairs, dt, kf, kt, 1e-14, ws, out);
+    for (const IndexPair& p : c.pairs) {
+      const Vec3 d = c.geo.box.min_image(c.s.x[p.i] - c.s.x[p.j]);
+      const double ai = c.s.radius[p.i], aj = c.s.radius[p.j];
+      const double zeta = lub.pair_coefficients(d.norm() - ai - aj, ai, aj).sq;
+      const double mr = c.s.mass[p.i] * c.s.mass[p.j] / (c.s.mass[p.i] + c.s.mass[p.j]);
+      // backward Euler of m_r dv/dt = -F - zeta v from rest: v = -F dt / (m_r + dt zeta)
+      const double vn = (s.v[p.i] - s.v[p.j]).dot(d.normalized());
+      // the pair alone: m_r dv_rel/dt = -1 - zeta v_rel (F_rel = F_i/m_i - F_j/m_j, times m_r)
+      const double f_rel = -mr * (1.0 / c.s.mass[p.i] + 1.0 / c.s.mass[p.j]);
+      const double v_be = f_rel * dt / (mr + dt * zeta);
+      EXPECT_NEAR(vn, v_be, 1e-9 * std::abs(v_be)) << dt;
+      // and the overdamped limit, to m_r / (m_r + dt zeta)
+      EXPECT_NEAR(vn, f_rel / zeta, 1.01 * mr / (mr + dt * zeta) * std::abs(f_rel / zeta)) << dt;
     }
   }
 }

@@ -14,9 +14,12 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <random>
+#include <sstream>
 #include <string>
 
 #include "core/error.hpp"
+#include "io/file_seal.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_files.hpp"
 #include "io/scene.hpp"
@@ -574,6 +577,7 @@ TEST(Reliability, CheckpointsAreCheckedOnLoad) {
       f.write_attr("/", attr, value);  // the same text, variable-length
       EXPECT_TRUE(f.attr_is_variable_string("/", attr));
     }
+    seal_file(path);  // as if sphlub had written it so
     const std::string e = load_error(path);
     EXPECT_NE(e.find(std::string("'") + attr + "'"), std::string::npos) << e;
     EXPECT_NE(e.find("variable-length"), std::string::npos) << e;
@@ -582,23 +586,89 @@ TEST(Reliability, CheckpointsAreCheckedOnLoad) {
 
 TEST(Reliability, CorruptCheckpointsFoundByTheFuzzerAreInputErrors) {
   // fuzz/ (scripts/fuzz.sh) found these: array shapes beyond the stored data (std::bad_alloc,
-  // std::length_error, exit 1) and attributes or strings of more than one element read into
-  // one (stack and heap buffer overflows, exit 139). Each must now be a plain input error.
-  // hdf5_metadata_huge_alloc.h5 (2026-12-23): corrupt metadata on which libhdf5 itself asks for
-  // 1.8e19 bytes (H5C_protect; an ASan abort in the fuzz build); in a normal build the malloc
-  // fails inside HDF5 and the open is refused.
-  // run_vector_empty.h5 (2026-12-23, format 2): /run/wall_impulse with 0 values where a 3-vector
-  // belongs (std::out_of_range, exit 1).
-  // The other files were found with checkpoint format 1; tests/data/bad_checkpoints/upgrade_format.py
-  // rewrote their 'format' for format 2 (fixed-length), so that each still reaches the reader it
-  // is a case for (attr_vlen_array.h5 now stops earlier: a variable-length string is refused
-  // unread).
+  // std::length_error, exit 1), attributes or strings of more than one element read into one
+  // (stack and heap buffer overflows, exit 139), and run_vector_empty.h5 (2026-12-23):
+  // /run/wall_impulse with 0 values where a 3-vector belongs (std::out_of_range, exit 1). Each
+  // must be a plain input error from the reader it is a case for, so each is sealed afresh here
+  // (io/file_seal.hpp) to get past the checksum; unsealed, the checksum refuses it first.
+  // The format-1 files were upgraded by tests/data/bad_checkpoints/upgrade_format.py (their
+  // 'format' fixed-length) so that each still reaches its reader; attr_vlen_array.h5 now stops
+  // earlier: a variable-length string is refused unread.
   const fs::path dir = fs::path(SPHLUB_SOURCE_DIR) / "tests/data/bad_checkpoints";
+  TmpDir tmp("bad_checkpoints");
   int n = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (entry.path().extension() != ".h5") continue;  // upgrade_format.py
     ++n;
-    EXPECT_THROW(restart_run(entry.path().string()), InputError) << entry.path().filename();
+    EXPECT_NE(load_error(entry.path().string()).find("checksum"), std::string::npos)
+        << entry.path().filename();
+    const std::string copy = tmp / entry.path().filename().string();
+    fs::copy_file(entry.path(), copy, fs::copy_options::overwrite_existing);
+    seal_file(copy);
+    const std::string e = load_error(copy);
+    EXPECT_NE(e, "") << entry.path().filename();
+    EXPECT_EQ(e.find("checksum"), std::string::npos) << entry.path().filename() << ": " << e;
   }
-  EXPECT_EQ(n, 8);
+  EXPECT_EQ(n, 7);
+}
+
+// Files on which libhdf5 itself misbehaves (found by fuzz/fuzz_checkpoint.cpp behind a fresh
+// seal): hdf5_metadata_huge_alloc.h5 makes H5C_protect ask for 1.8e19 bytes,
+// hdf5_attr_exists_overread.h5 makes H5Aexists_by_name read past a heap buffer (ASan). No check
+// in sphlub's readers can come before those calls; the seal does: unsealed they are refused
+// before libhdf5 reads a byte. (They are never resealed here.)
+TEST(Reliability, FilesThatCrashLibhdf5AreRefusedByTheSeal) {
+  const fs::path dir = fs::path(SPHLUB_SOURCE_DIR) / "tests/data/hdf5_internal";
+  int n = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++n;
+    const std::string e = load_error(entry.path().string());
+    EXPECT_NE(e.find("checksum"), std::string::npos) << entry.path().filename() << ": " << e;
+  }
+  EXPECT_EQ(n, 2);
+}
+
+// The seal refuses any change to a checkpoint's bytes: one byte altered anywhere after the user
+// block, a truncation, bytes appended, a torn or missing seal; the genuine file loads.
+TEST(Reliability, SealedCheckpointsRefuseAlteredBytes) {
+  TmpDir dir("sealed");
+  const std::string path = dir / "sealed.h5";
+  const Scene sc = load_scene("ld_thinning", {"box.length=[6.0, 6.0, 6.0]", "spheres.n=8"});
+  Simulation sim(sc);
+  write_checkpoint(path, sim);
+  EXPECT_EQ(load_error(path), "");
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream o;
+    o << in.rdbuf();
+    bytes = o.str();
+  }
+  ASSERT_GT(bytes.size(), kSealBytes + 1000);
+  auto write = [&](const std::string& b) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(b.data(), static_cast<std::streamsize>(b.size()));
+  };
+  std::mt19937_64 rng(5);
+  for (int k = 0; k < 20; ++k) {
+    std::string b = bytes;
+    const std::size_t at = kSealBytes + rng() % (bytes.size() - kSealBytes);
+    b[at] = static_cast<char>(b[at] ^ (1 + rng() % 255));
+    write(b);
+    EXPECT_NE(load_error(path).find("checksum"), std::string::npos) << at;
+  }
+  write(bytes.substr(0, bytes.size() - 7));
+  EXPECT_NE(load_error(path).find("truncated"), std::string::npos) << load_error(path);
+  write(bytes + "extra");
+  EXPECT_NE(load_error(path).find("extended"), std::string::npos) << load_error(path);
+  {
+    std::string b = bytes;
+    b[30] = 'z';  // inside the seal's lines
+    write(b);
+    EXPECT_NE(load_error(path).find("checksum"), std::string::npos) << load_error(path);
+  }
+  write(bytes.substr(kSealBytes));  // the bare HDF5 file: no seal
+  EXPECT_NE(load_error(path).find("no sphlub seal"), std::string::npos) << load_error(path);
+  write(bytes);
+  EXPECT_EQ(load_error(path), "");
 }

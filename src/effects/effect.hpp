@@ -70,6 +70,19 @@ class Effect {
 
 // A velocity-dependent pair effect that can be integrated by pairwise implicit sweeps
 // (Bian & Ellero, Comput. Phys. Commun. 185, 53 (2014)).
+// A prepared contact's forces as a linear map of the velocities, for a global implicit solve
+// (integrator.type = "global_implicit"): the generalised force on U = (v_i, w_i, v_j, w_j) is
+// -R U, R symmetric positive semi-definite (12 x 12). A wall (wall = true, j its side) takes the
+// place of sphere j with v_j = its velocity and w_j = 0: its columns are known, and only the
+// sphere's rows (the first six) are used.
+struct LinearResistance {
+  std::int32_t i = 0, j = 0;
+  bool wall = false;
+  Vec3 wall_velocity = Vec3::Zero();
+  Vec3 d = Vec3::Zero();  // x_i - x_j (minimum image), or from the wall: for the virial
+  Eigen::Matrix<double, 12, 12> R = Eigen::Matrix<double, 12, 12>::Zero();
+};
+
 class ImplicitPairEffect : public Effect {
  public:
   bool implicit() const override { return true; }
@@ -90,6 +103,11 @@ class ImplicitPairEffect : public Effect {
                                    double gap, const Vec3& n) const = 0;
   virtual void sweep(const Geometry& geo, Spheres& s, double dt_sub, double dt_total,
                      ForceComponent& out) const = 0;
+  // The prepared pairs and contacts as linear resistances at the current velocities (the
+  // velocity-dependent factors, e.g. a thinning viscosity, evaluated there and then held, as in
+  // the sweeps), appended to `out`.
+  virtual void linear_resistance(const Geometry& geo, const Spheres& s,
+                                 std::vector<LinearResistance>& out) const = 0;
 };
 
 }  // namespace sphlub

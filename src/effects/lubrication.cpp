@@ -331,4 +331,66 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
   }
 }
 
+// The forces of compute() as R U: pair u = C_u U with C_u = [1, a_i N, -1, a_j N] (N w = n x w;
+// without spin [1, 0, -1, 0]), D_u = eta (sq n n + sh (1 - n n)); relative spin p = C_p U with
+// C_p = [0, P, 0, -P], D_p = eta pu P (Ball-Melrose); R = C_u^T D_u C_u + C_p^T D_p C_p. A wall:
+// u = v_i - v_wall with C_u = [1, 0, -1, 0] and v_j = v_wall (no spin terms, as compute()).
+void Lubrication::linear_resistance(const Geometry& geo, const Spheres& s,
+                                    std::vector<LinearResistance>& out) const {
+  const bool rot = model_ == Model::kBallMelrose;
+  const Mat3 I = Mat3::Identity();
+  for (const Contact& k : cache_) {
+    const int i = k.i, j = k.j;
+    const double eta = eta_factor(k, geo.relative_velocity(s, i, j));  // pre-update (Decision 5)
+    const Mat3 nn = k.n * k.n.transpose(), P = I - nn;
+    const Mat3 Du = eta * (k.c.sq * nn + k.c.sh * P);
+    LinearResistance r;
+    // the blocks of C_u^T D_u C_u, with C_u's blocks (1, a_i N, -1, a_j N)
+    r.R.block<3, 3>(0, 0) = Du;
+    r.R.block<3, 3>(0, 6) = -Du;
+    r.R.block<3, 3>(6, 0) = -Du;
+    r.R.block<3, 3>(6, 6) = Du;
+    if (rot) {
+      const double ai = s.radius[i], aj = s.radius[j];
+      Mat3 N;
+      N << 0.0, -k.n.z(), k.n.y(), k.n.z(), 0.0, -k.n.x(), -k.n.y(), k.n.x(), 0.0;
+      const Mat3 DuN = Du * N, NtDuN = N.transpose() * DuN;
+      const Mat3 pump = eta * k.c.pu * P;  // C_p^T D_p C_p, C_p = (0, P, 0, -P), P^2 = P
+      r.R.block<3, 3>(0, 3) = ai * DuN;
+      r.R.block<3, 3>(0, 9) = aj * DuN;
+      r.R.block<3, 3>(6, 3) = -ai * DuN;
+      r.R.block<3, 3>(6, 9) = -aj * DuN;
+      r.R.block<3, 3>(3, 0) = ai * DuN.transpose();
+      r.R.block<3, 3>(9, 0) = aj * DuN.transpose();
+      r.R.block<3, 3>(3, 6) = -ai * DuN.transpose();
+      r.R.block<3, 3>(9, 6) = -aj * DuN.transpose();
+      r.R.block<3, 3>(3, 3) = ai * ai * NtDuN + pump;
+      r.R.block<3, 3>(9, 9) = aj * aj * NtDuN + pump;
+      r.R.block<3, 3>(3, 9) = ai * aj * NtDuN - pump;
+      r.R.block<3, 3>(9, 3) = ai * aj * NtDuN - pump;
+    }
+    r.i = i;
+    r.j = j;
+    r.d = k.d;
+    out.push_back(r);
+  }
+  for (const Contact& k : wall_cache_) {
+    const int i = k.i;
+    LinearResistance r;
+    r.i = i;
+    r.j = k.j;
+    r.wall = true;
+    r.wall_velocity = geo.walls.velocity(k.j);
+    r.d = k.d;
+    const double eta = eta_factor(k, s.v[i] - r.wall_velocity);
+    const Mat3 nn = k.n * k.n.transpose();
+    const Mat3 Du = eta * (k.c.sq * nn + k.c.sh * (I - nn));
+    r.R.block<3, 3>(0, 0) = Du;
+    r.R.block<3, 3>(0, 6) = -Du;
+    r.R.block<3, 3>(6, 0) = -Du;
+    r.R.block<3, 3>(6, 6) = Du;
+    out.push_back(r);
+  }
+}
+
 }  // namespace sphlub

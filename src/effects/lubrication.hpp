@@ -83,6 +83,8 @@ class Lubrication final : public ImplicitPairEffect {
   void compute(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs,
                ForceComponent& out) const override;
   void prepare(const Geometry& geo, const Spheres& s, const std::vector<IndexPair>& pairs) override;
+  void linear_resistance(const Geometry& geo, const Spheres& s,
+                         std::vector<LinearResistance>& out) const override;
   void sweep(const Geometry& geo, Spheres& s, double dt_sub, double dt_total,
              ForceComponent& out) const override;
   double normal_resistance(const Geometry& geo, const Spheres& s, IndexPair p, bool wall,

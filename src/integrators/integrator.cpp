@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "integrators/global_implicit.hpp"
 
 namespace sphlub {
 
@@ -273,6 +274,18 @@ double Integrator::drift_limit(const Geometry& geo, const Spheres& s) const {
 
 void Integrator::implicit_update(const Geometry& geo, Spheres& s, ForceField& ff, double h,
                                  StepStats& st) {
+  if (p_.type == "global_implicit") {
+    best_.resize(ff.effects.size());
+    if (!global_) global_ = std::make_shared<GlobalImplicitWorkspace>();
+    const GlobalSolveStats g = global_implicit_update(geo, s, ff, *pairs_, h, kick_f_, kick_t_,
+                                                      p_.solve_tol, *global_, best_);
+    if (!std::isfinite(g.residual))
+      throw SimulationError("global_implicit: the solve of (M + h R) U = b gave non-finite values");
+    st.sweeps += g.iterations;  // the step's implicit work: conjugate-gradient iterations
+    // a solve short of its tolerance counts as an unconverged step (RunWarnings)
+    st.sweep_error = std::max(st.sweep_error, g.ok ? 0.0 : 1.0);
+    return;
+  }
   const bool rot = ff.uses_rotation();
   for (auto& e : ff.effects) {
     if (!e->implicit()) continue;

@@ -12,12 +12,16 @@
 //   step dt is split into n_sub sub-steps where the stiff repulsion needs it:
 //   h^2 k/(m_r + h zeta) <= substep_safety^2 for every repelling pair (k = |dF/ds|, zeta the
 //   lubrication normal resistance); the lubrication itself never limits h.
+// "global_implicit" (integrators/global_implicit.hpp): the sub-steps of "splitting", with the
+//   sweeps replaced by one backward-Euler solve of the whole lubrication system per sub-step
+//   (sparse Cholesky); sweep_tol and max_sweeps are not used.
 // "explicit": every force (lubrication included) evaluated at the start of the step, then
 // v += dt F/m, w += dt T/I, x += dt v (symplectic Euler); kept for comparison: it is unstable
 // beyond the lubrication's explicit limit 2 m_r / a_sq(h_min).
 // Time in eta0 a^2 / F0.
 #pragma once
 #include <array>
+#include <memory>
 #include <string>
 
 #include "boundary/geometry.hpp"
@@ -36,10 +40,14 @@ struct IntegratorParams {
   long max_sweeps = 128;
   double substep_safety = 0.5;
   long max_substeps = 4096;
+  double solve_tol = 1e-10;
 
   template <class V>
   void visit(V& v) {
-    v.choice("type", type, {"splitting", "explicit"}, "time integrator");
+    v.choice("type", type, {"splitting", "global_implicit", "explicit"},
+             "time integrator: splitting (pairwise implicit sweeps), global_implicit (the same "
+             "sub-steps, one sparse backward-Euler solve of all lubrication per sub-step), "
+             "explicit (comparison only)");
     v.number("dt", dt, "eta0 a^2/F0", "time step; 0 = auto (strain_per_step / gdot)",
              Range::non_negative());
     v.number("strain_per_step", strain_per_step, "1", "applied strain per step when dt = 0",
@@ -51,6 +59,9 @@ struct IntegratorParams {
              "repulsion sub-step as a fraction of sqrt(m_r/k)", Range{0.0, 2.0, true, false});
     v.integer("max_substeps", max_substeps, "1", "most repulsion sub-steps per step",
               Range{1, 1 << 24});
+    v.number("solve_tol", solve_tol, "1",
+             "global_implicit: relative residual of the conjugate-gradient solve per sub-step",
+             Range{0.0, 1e-3, true, false});
   }
 };
 
@@ -92,6 +103,8 @@ struct RunWarnings {
 // q <- exp(h omega / 2) q (quaternion product, w first): the exact rotation by the angle
 // h |omega| about omega (fixed over h), renormalised.
 void rotate_orientation(std::array<double, 4>& q, const Vec3& omega, double h);
+
+struct GlobalImplicitWorkspace;  // integrators/global_implicit.hpp
 
 class Integrator {
  public:
@@ -163,6 +176,7 @@ class Integrator {
   double energy_gain_ = -1.0;          // largest relative KE change of one pairwise pass
   std::vector<Vec3> kick_f_, kick_t_;  // conservative force and torque held over a sub-step
   Timings timings_;
+  std::shared_ptr<GlobalImplicitWorkspace> global_;  // "global_implicit" buffers
 };
 
 }  // namespace sphlub

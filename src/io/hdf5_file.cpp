@@ -41,12 +41,18 @@ long long element_count(hid_t space) {
 
 }  // namespace
 
-File::File(const std::string& path, Mode mode) : path_(path) {
+File::File(const std::string& path, Mode mode, std::size_t userblock) : path_(path) {
   silence();
-  hid_t id = mode == Mode::kRead ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)
-             : mode == Mode::kReadWrite
-                 ? H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT)
-                 : H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t id = -1;
+  if (mode == Mode::kRead) {
+    id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  } else if (mode == Mode::kReadWrite) {
+    id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  } else {
+    Handle fcpl{H5Pcreate(H5P_FILE_CREATE), H5Pclose};
+    if (userblock > 0) H5Pset_userblock(fcpl.id, static_cast<hsize_t>(userblock));
+    id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id, H5P_DEFAULT);
+  }
   if (id < 0)
     throw InputError(path, "",
                      mode == Mode::kRead        ? "cannot open as an HDF5 file for reading"

@@ -14,7 +14,9 @@ namespace sphlub::h5 {
 class File {
  public:
   enum class Mode { kRead, kTruncate, kReadWrite };  // kReadWrite: an existing file
-  File(const std::string& path, Mode mode);
+  // kTruncate with userblock > 0: the file starts with that many bytes HDF5 leaves alone (a
+  // power of two >= 512; io/file_seal.hpp keeps a checksum there)
+  File(const std::string& path, Mode mode, std::size_t userblock = 0);
   ~File();
   File(const File&) = delete;
   File& operator=(const File&) = delete;

@@ -9,6 +9,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "io/file_seal.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_files.hpp"
 #include "setup/build_spheres.hpp"
@@ -258,7 +259,7 @@ void read_run_state(const h5::File& f, RunState& rs, bool& started, long& k) {
 void write_checkpoint(const std::string& path, const Run& run) {
   const std::string tmp = path + ".tmp";
   {
-    h5::File f(tmp, h5::File::Mode::kTruncate);
+    h5::File f(tmp, h5::File::Mode::kTruncate, kSealBytes);
     // fixed-length strings: the loader refuses variable-length ones unread (a corrupt heap
     // reference can crash libhdf5 itself)
     f.write_attr_fixed("/", "format", std::string(kFormat));
@@ -272,6 +273,7 @@ void write_checkpoint(const std::string& path, const Run& run) {
     run.save(f);
     f.flush();
   }
+  seal_file(tmp);  // the checksum the loader verifies before libhdf5 reads a byte
   move_into_place(tmp, path, false);
 }
 
@@ -358,6 +360,7 @@ std::unique_ptr<Run> restart_run(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, "--restart", "is a directory: give the checkpoint file (checkpoint.h5)");
+  check_seal(path);
   const h5::File f(path, h5::File::Mode::kRead);
   if (!f.has_attr("/", "format"))
     throw InputError(path, "format", std::string("not a checkpoint (expected '") + kFormat + "')");
