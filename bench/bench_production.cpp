@@ -29,6 +29,7 @@
 #include <omp.h>
 #endif
 
+#include "core/error.hpp"
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/simulation.hpp"
@@ -54,7 +55,13 @@ Run* load(const std::string& name, benchmark::State& state) {
         ("no state " + path + ": run bench/make_states.sh " + states_dir()).c_str());
     return nullptr;
   }
-  slot = restart_run(path);
+  try {
+    slot = restart_run(path);
+  } catch (const InputError& e) {
+    state.SkipWithError(
+        (std::string(e.what()) + ": remake it with bench/make_states.sh " + states_dir()).c_str());
+    return nullptr;
+  }
   return slot.get();
 }
 

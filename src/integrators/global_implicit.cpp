@@ -11,23 +11,12 @@ namespace {
 using Vec6 = GlobalImplicitWorkspace::Vec6;
 using Mat6 = GlobalImplicitWorkspace::Mat6;
 
-// The loops over spheres run on OpenMP threads above this many spheres (below, the threads'
-// start-up costs more than the work). Every result is independent of the thread count: the
-// sums of dot() go over fixed chunks in a fixed order, the rest is per sphere.
-constexpr long kParallelSpheres = 1500;
-
+// Serial: with OpenMP over the rows (dot products in fixed chunks) the 3129-sphere solve took
+// 20 % longer on 2 threads than on one on the 2-core machine of bench_production (the block
+// products are memory-bound), so the loops stay plain.
 double dot(const std::vector<Vec6>& a, const std::vector<Vec6>& b) {
-  constexpr int kChunks = 64;
-  double part[kChunks];
-  const long n = static_cast<long>(a.size());
-#pragma omp parallel for schedule(static) if (n > kParallelSpheres)
-  for (int c = 0; c < kChunks; ++c) {
-    double s = 0.0;
-    for (long i = n * c / kChunks; i < n * (c + 1) / kChunks; ++i) s += a[i].dot(b[i]);
-    part[c] = s;
-  }
   double s = 0.0;
-  for (int c = 0; c < kChunks; ++c) s += part[c];
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i].dot(b[i]);
   return s;
 }
 
@@ -35,7 +24,6 @@ double dot(const std::vector<Vec6>& a, const std::vector<Vec6>& b) {
 // B_ji^T) in the order of ws.adj
 void multiply(const GlobalImplicitWorkspace& ws, const std::vector<Vec6>& x, std::vector<Vec6>& y) {
   const long n = static_cast<long>(x.size());
-#pragma omp parallel for schedule(static) if (n > kParallelSpheres)
   for (long i = 0; i < n; ++i) {
     Vec6 yi = ws.diag[i] * x[i];
     for (std::int64_t e = ws.adj_start[i]; e < ws.adj_start[i + 1]; ++e) {
