@@ -28,9 +28,8 @@ struct Config {
 };
 
 // A few random pairs at small gaps in a periodic box, with random velocities and spins.
-Config random_config(std::uint64_t seed, bool walls) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+// A 30 a box, periodic, or with walls at z = 0 and 30 moving at -+0.7.
+Config empty_config(bool walls) {
   Config c;
   c.geo.box.length = Vec3(30, 30, 30);
   if (walls) {
@@ -38,6 +37,13 @@ Config random_config(std::uint64_t seed, bool walls) {
     c.geo.walls.enabled = true;
     c.geo.walls.speed = 0.7;
   }
+  return c;
+}
+
+Config random_config(std::uint64_t seed, bool walls) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Config c = empty_config(walls);
   for (int p = 0; p < 6; ++p) {
     const Vec3 centre(4.0 + 4.0 * p, 15.0 + 3.0 * u(rng), p % 2 ? 1.3 : 28.6);
     Vec3 n(u(rng), u(rng), u(rng));
@@ -242,13 +248,7 @@ TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
 Config chain_config(std::uint64_t seed, bool walls, int n = 8) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Config c;
-  c.geo.box.length = Vec3(30, 30, 30);
-  if (walls) {
-    c.geo.box.periodic = {true, true, false};
-    c.geo.walls.enabled = true;
-    c.geo.walls.speed = 0.7;
-  }
+  Config c = empty_config(walls);
   Vec3 x(3.0, 15.0, 1.2);
   for (int k = 0; k < n; ++k) {
     const double a = k % 3 == 2 ? 0.7 : 1.0;

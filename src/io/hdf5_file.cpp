@@ -230,21 +230,22 @@ bool File::has_attr(const std::string& object, const std::string& name) const {
          H5Aexists_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
+std::int64_t File::open_attr(const std::string& object, const std::string& name) const {
+  const hid_t a = H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(),
+                                  H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0) fail(object, "no attribute '" + name + "'");
+  return a;
+}
+
 bool File::attr_is_variable_string(const std::string& object, const std::string& name) const {
-  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
-                           H5P_DEFAULT),
-           H5Aclose};
-  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  const Handle a{static_cast<hid_t>(open_attr(object, name)), H5Aclose};
   Handle type{H5Aget_type(a.id), H5Tclose};
   return H5Tget_class(type.id) == H5T_STRING && H5Tis_variable_str(type.id) > 0;
 }
 
 std::string File::read_attr_string(const std::string& object, const std::string& name,
                                    bool variable_ok) const {
-  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
-                           H5P_DEFAULT),
-           H5Aclose};
-  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  const Handle a{static_cast<hid_t>(open_attr(object, name)), H5Aclose};
   Handle type{H5Aget_type(a.id), H5Tclose};
   if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + name + "' is not a string");
   {
@@ -289,10 +290,7 @@ std::string File::read_string(const std::string& dataset) const {
 }
 
 double File::read_attr_double(const std::string& object, const std::string& name) const {
-  Handle a{H5Aopen_by_name(static_cast<hid_t>(id_), object.c_str(), name.c_str(), H5P_DEFAULT,
-                           H5P_DEFAULT),
-           H5Aclose};
-  if (a.id < 0) fail(object, "no attribute '" + name + "'");
+  const Handle a{static_cast<hid_t>(open_attr(object, name)), H5Aclose};
   {
     Handle space{H5Aget_space(a.id), H5Sclose};
     if (element_count(space.id) != 1) fail(object, "attribute '" + name + "' is not one number");

@@ -79,6 +79,8 @@ class File {
 
  private:
   [[noreturn]] void fail(const std::string& object, const std::string& what) const;
+  // H5Aopen_by_name of an attribute that must exist (its id, for the caller to close)
+  std::int64_t open_attr(const std::string& object, const std::string& name) const;
   // type: an HDF5 native type id (hid_t, kept out of this header)
   void write_scalar_attr(const std::string& object, const std::string& name, std::int64_t type,
                          const void* value);
