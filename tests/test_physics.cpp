@@ -205,6 +205,19 @@ TEST(Lubrication, ImplicitSweepConservesMomentumAndNeverAddsEnergy) {
   }
 }
 
+// reference/pair_implicit_oracle's backward Euler of pair p of `before` over dt (Ball-Melrose),
+// with the pair's coefficients in k.
+PairVelocities oracle_pair(const Lubrication& lub, const Geometry& geo, const Spheres& before,
+                           IndexPair p, double dt, PairCoefficients& k) {
+  const Vec3 d = geo.box.min_image(before.x[p.i] - before.x[p.j]);
+  const double ai = before.radius[p.i], aj = before.radius[p.j];
+  k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
+  return ball_melrose_backward_euler(
+      before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j], ai, aj,
+      d.normalized(), k.sq, k.sh, k.pu, dt,
+      {before.v[p.i], before.omega[p.i], before.v[p.j], before.omega[p.j]});
+}
+
 // The closed-form Ball-Melrose pair update equals the direct 12 x 12 backward-Euler solve of
 // reference/pair_implicit_oracle (the pairs of random_config are disjoint, so one sweep is one
 // exact pair solve each), for unequal radii too and from tiny to huge steps.
@@ -218,13 +231,9 @@ TEST(Lubrication, BallMelroseSweepEqualsDirectOracle) {
     fc.reset(c.s.size());
     lub.sweep(c.geo, c.s, dt, dt, fc);
     for (const IndexPair& p : c.pairs) {
-      const Vec3 d = c.geo.box.min_image(before.x[p.i] - before.x[p.j]);
       const double ai = before.radius[p.i], aj = before.radius[p.j];
-      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
-      const PairVelocities ref = ball_melrose_backward_euler(
-          before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j], ai, aj,
-          d.normalized(), k.sq, k.sh, k.pu, dt,
-          {before.v[p.i], before.omega[p.i], before.v[p.j], before.omega[p.j]});
+      PairCoefficients k;
+      const PairVelocities ref = oracle_pair(lub, c.geo, before, p, dt, k);
       // The oracle's LU solve of M + dt R loses digits with its condition number, ~ 1 + dt
       // |R| / min(m, I): the tolerance is a few hundred eps times that.
       const double r_norm = (k.sq + k.sh + k.pu) * 4.0 * std::max({1.0, ai * ai, aj * aj});
@@ -349,13 +358,8 @@ TEST(GlobalImplicit, DisjointPairsEqualTheDirectOracle) {
     }
     const double cond = (m_max + dt * r_max) / m_min;
     for (const IndexPair& p : c.pairs) {
-      const Vec3 d = c.geo.box.min_image(before.x[p.i] - before.x[p.j]);
-      const double ai = before.radius[p.i], aj = before.radius[p.j];
-      const PairCoefficients k = lub.pair_coefficients(d.norm() - ai - aj, ai, aj);
-      const PairVelocities ref = ball_melrose_backward_euler(
-          before.mass[p.i], before.mass[p.j], before.inertia[p.i], before.inertia[p.j], ai, aj,
-          d.normalized(), k.sq, k.sh, k.pu, dt,
-          {before.v[p.i], before.omega[p.i], before.v[p.j], before.omega[p.j]});
+      PairCoefficients k;
+      const PairVelocities ref = oracle_pair(lub, c.geo, before, p, dt, k);
       const double bound =
           2.0 * cond * tol * std::sqrt(u2) + 300.0 * 2.2e-16 * cond * (1.0 + std::sqrt(u2));
       EXPECT_LT((c.s.v[p.i] - ref.vi).norm(), bound) << dt;
