@@ -13,8 +13,7 @@
 //   splitting integrator's work), and the shares
 //        of the step: share_explicit (conservative forces at the step's start), share_sweeps
 //        (implicit lubrication sweeps), share_substeps (contacts, limits, drift), share_list
-//   SPH: share_fluid_list, share_fluid_density, share_fluid_forces, share_fluid_other,
-//        share_spheres (their integrator), share_coupling (placing the boundary particles)
+//   SPH: the step's parts (bench/suspension_parts.hpp: share_* and rate_* per part)
 // Speed is reported, never asserted. A state that is missing is skipped with a message naming
 // the script that makes it.
 #include <benchmark/benchmark.h>
@@ -33,6 +32,7 @@
 #include "sim/checkpoint.hpp"
 #include "sim/fluid_run.hpp"
 #include "sim/simulation.hpp"
+#include "suspension_parts.hpp"
 
 namespace {
 
@@ -128,8 +128,6 @@ void BM_SphSuspension(benchmark::State& state, const std::string& name) {
   const double n = static_cast<double>(d.n_fluid + d.n_wall + d.n_boundary);
   const FluidRun::Timings t0 = fr.timings();
   for (auto _ : state) fr.step();
-  const FluidRun::Timings& t = fr.timings();
-  auto dt = [&](double FluidRun::Timings::*m) { return t.*m - t0.*m; };
   const double steps = static_cast<double>(state.iterations());
   const double nt = threads();
   state.SetItemsProcessed(static_cast<int64_t>(steps * n));
@@ -139,18 +137,7 @@ void BM_SphSuspension(benchmark::State& state, const std::string& name) {
   state.counters["per_core"] = benchmark::Counter(steps * n / nt, benchmark::Counter::kIsRate);
   state.counters["seconds_per_strain"] = benchmark::Counter(
       steps * d.gdot * d.dt, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  const double fl = dt(&FluidRun::Timings::fluid), sp = dt(&FluidRun::Timings::spheres),
-               cp = dt(&FluidRun::Timings::coupling);
-  const double total = fl + sp + cp;
-  const double fl_list = dt(&FluidRun::Timings::fluid_neighbors),
-               fl_dens = dt(&FluidRun::Timings::fluid_density),
-               fl_force = dt(&FluidRun::Timings::fluid_forces);
-  state.counters["share_fluid_list"] = fl_list / total;
-  state.counters["share_fluid_density"] = fl_dens / total;
-  state.counters["share_fluid_forces"] = fl_force / total;
-  state.counters["share_fluid_other"] = (fl - fl_list - fl_dens - fl_force) / total;
-  state.counters["share_spheres"] = sp / total;
-  state.counters["share_coupling"] = cp / total;
+  sphlub_bench::suspension_part_counters(state, t0, fr.timings(), steps * n, nt);
 }
 
 }  // namespace
