@@ -58,6 +58,25 @@ Config random_config(std::uint64_t seed, bool walls) {
   return c;
 }
 
+// Every sphere's force and torque, both wall forces (and the virial if `virial`) of `got` within
+// rel (1 + |want|) of `want`.
+void expect_components_near(const ForceComponent& got, const ForceComponent& want, double rel,
+                            const std::string& what, bool virial) {
+  for (std::size_t i = 0; i < want.force.size(); ++i) {
+    EXPECT_LT((got.force[i] - want.force[i]).norm(), rel * (1.0 + want.force[i].norm()))
+        << what << " sphere " << i;
+    EXPECT_LT((got.torque[i] - want.torque[i]).norm(), rel * (1.0 + want.torque[i].norm()))
+        << what << " sphere " << i;
+  }
+  for (int w = 0; w < 2; ++w)
+    EXPECT_LT((got.wall_force[w] - want.wall_force[w]).norm(),
+              rel * (1.0 + want.wall_force[w].norm()))
+        << what << " wall " << w;
+  if (virial) {
+    EXPECT_LT((got.virial - want.virial).norm(), rel * (1.0 + want.virial.norm())) << what;
+  }
+}
+
 Lubrication make_lub(const std::string& model, const std::string& form = "full") {
   LubricationParams p;
   p.model = model;
@@ -313,16 +332,7 @@ TEST(GlobalImplicit, LinearResistanceIsTheForceLaw) {
         }
         lin.virial += r.d * f.segment<3>(0).transpose();
       }
-      for (std::size_t i = 0; i < c.s.size(); ++i) {
-        EXPECT_LT((lin.force[i] - fc.force[i]).norm(), 1e-12 * (1.0 + fc.force[i].norm()))
-            << model << " " << i;
-        EXPECT_LT((lin.torque[i] - fc.torque[i]).norm(), 1e-12 * (1.0 + fc.torque[i].norm()))
-            << model << " " << i;
-      }
-      for (int w = 0; w < 2; ++w)
-        EXPECT_LT((lin.wall_force[w] - fc.wall_force[w]).norm(),
-                  1e-12 * (1.0 + fc.wall_force[w].norm()));
-      EXPECT_LT((lin.virial - fc.virial).norm(), 1e-12 * (1.0 + fc.virial.norm()));
+      expect_components_near(lin, fc, 1e-12, model, true);
     }
   }
 }
@@ -421,15 +431,7 @@ TEST(GlobalImplicit, SmallStepForceMatchesExplicit) {
       std::vector<ForceComponent> out(1);
       Spheres s2 = c.s;
       global_implicit_update(c.geo, s2, ff, c.pairs, 1e-10, {}, {}, 1e-14, ws, out);
-      for (std::size_t i = 0; i < c.s.size(); ++i) {
-        EXPECT_LT((out[0].force[i] - exp_f.force[i]).norm(), 1e-4 * (1.0 + exp_f.force[i].norm()))
-            << model << i;
-        EXPECT_LT((out[0].torque[i] - exp_f.torque[i]).norm(),
-                  1e-4 * (1.0 + exp_f.torque[i].norm()));
-      }
-      for (int w = 0; w < 2; ++w)
-        EXPECT_LT((out[0].wall_force[w] - exp_f.wall_force[w]).norm(),
-                  1e-4 * (1.0 + exp_f.wall_force[w].norm()));
+      expect_components_near(out[0], exp_f, 1e-4, model, false);
     }
   }
 }
@@ -487,14 +489,7 @@ TEST(Lubrication, SmallStepImpulseMatchesExplicitForce) {
       lub.prepare(c.geo, s2, c.pairs);
       const double dt = 1e-10;
       lub.sweep(c.geo, s2, dt, dt, imp_f);
-      for (std::size_t i = 0; i < c.s.size(); ++i) {
-        const double scale = 1.0 + exp_f.force[i].norm();
-        EXPECT_LT((imp_f.force[i] - exp_f.force[i]).norm(), 1e-4 * scale) << model << i;
-        EXPECT_LT((imp_f.torque[i] - exp_f.torque[i]).norm(),
-                  1e-4 * (1.0 + exp_f.torque[i].norm()));
-      }
-      EXPECT_LT((imp_f.wall_force[0] - exp_f.wall_force[0]).norm(),
-                1e-4 * (1.0 + exp_f.wall_force[0].norm()));
+      expect_components_near(imp_f, exp_f, 1e-4, model, false);
     }
   }
 }

@@ -335,6 +335,16 @@ void Lubrication::sweep(const Geometry& geo, Spheres& s, double dt_sub, double d
 // without spin [1, 0, -1, 0]), D_u = eta (sq n n + sh (1 - n n)); relative spin p = C_p U with
 // C_p = [0, P, 0, -P], D_p = eta pu P (Ball-Melrose); R = C_u^T D_u C_u + C_p^T D_p C_p. A wall:
 // u = v_i - v_wall with C_u = [1, 0, -1, 0] and v_j = v_wall (no spin terms, as compute()).
+namespace {
+// The (v_i, v_j) blocks of C_u^T D_u C_u with C_u's translation blocks (1, -1)
+void set_translation_blocks(LinearResistance& r, const Mat3& Du) {
+  r.R.block<3, 3>(0, 0) = Du;
+  r.R.block<3, 3>(0, 6) = -Du;
+  r.R.block<3, 3>(6, 0) = -Du;
+  r.R.block<3, 3>(6, 6) = Du;
+}
+}  // namespace
+
 void Lubrication::linear_resistance(const Geometry& geo, const Spheres& s,
                                     std::vector<LinearResistance>& out) const {
   const bool rot = model_ == Model::kBallMelrose;
@@ -346,10 +356,7 @@ void Lubrication::linear_resistance(const Geometry& geo, const Spheres& s,
     const Mat3 Du = eta * (k.c.sq * nn + k.c.sh * P);
     LinearResistance r;
     // the blocks of C_u^T D_u C_u, with C_u's blocks (1, a_i N, -1, a_j N)
-    r.R.block<3, 3>(0, 0) = Du;
-    r.R.block<3, 3>(0, 6) = -Du;
-    r.R.block<3, 3>(6, 0) = -Du;
-    r.R.block<3, 3>(6, 6) = Du;
+    set_translation_blocks(r, Du);
     if (rot) {
       const double ai = s.radius[i], aj = s.radius[j];
       Mat3 N;
@@ -384,11 +391,7 @@ void Lubrication::linear_resistance(const Geometry& geo, const Spheres& s,
     r.d = k.d;
     const double eta = eta_factor(k, s.v[i] - r.wall_velocity);
     const Mat3 nn = k.n * k.n.transpose();
-    const Mat3 Du = eta * (k.c.sq * nn + k.c.sh * (I - nn));
-    r.R.block<3, 3>(0, 0) = Du;
-    r.R.block<3, 3>(0, 6) = -Du;
-    r.R.block<3, 3>(6, 0) = -Du;
-    r.R.block<3, 3>(6, 6) = Du;
+    set_translation_blocks(r, eta * (k.c.sq * nn + k.c.sh * (I - nn)));
     out.push_back(r);
   }
 }

@@ -5,8 +5,8 @@
 //                      - a F_ij/(d_i d_j) v_ij - b F_ij/(d_i d_j) e_ij (e_ij . v_ij)] + m g,
 //   a = 5 eta/3 - zeta,  b = 5 (zeta + eta/3),
 // integrated by velocity Verlet (the forces at the new positions use the half-step velocities).
-// Optionally (SphModelParams::viscous, sph/fluid_params.hpp) the viscous term of Morris, Fox & Zhu (J. Comput. Phys. 136,
-// 214 (1997)):
+// Optionally (SphModelParams::viscous, sph/fluid_params.hpp) the viscous term of Morris, Fox & Zhu
+// (J. Comput. Phys. 136, 214 (1997)):
 //   dv_i/dt = sum_j m_j (mu_i + mu_j) r_ij . grad_i W_ij / (rho_i rho_j r_ij^2) v_ij.
 // With grad_i W_ij = W'(r) r_ij / r = -F_ij r_ij, r_ij . grad_i W_ij = -F_ij r_ij^2; with equal
 // masses m, rho = m d and a constant mu = eta this is
