@@ -278,36 +278,45 @@ TEST(Sph, FluidNeighborsMatchBruteForcePairs) {
   check(c.box, c.s.x, 4 * dx, 0.3 * dx);
 }
 
-// partition_rows: the rows of kept slots list their kept neighbours first and the others after
-// the split, each part in the build's order; the other rows are untouched; no pair is lost.
-TEST(Sph, FluidNeighborsPartitionRows) {
+// group_rows: each row lists its entries group by group (here: fluid-fluid, fluid-wall, wall-wall
+// pairs), each group in the build's order, with the groups' ends per row; no pair is lost.
+TEST(Sph, FluidNeighborsGroupRows) {
   const double dx = 0.25;
   const Channel c = channel(12, dx, 0.2, 24);
   FluidNeighbors nb(4 * dx, 0.3 * dx);
   std::vector<double> y(4 * c.s.x.size());
   nb.update(c.box, c.s.x, y.data(), 4, true);
   const std::vector<std::uint32_t> before = nb.entries();
-  std::vector<std::uint8_t> keep(nb.size());
-  for (std::size_t q = 0; q < nb.size(); ++q) keep[q] = c.s.wall[nb.order()[q]] < 0;
-  std::vector<std::int64_t> split;
-  nb.partition_rows(keep.data(), split);
-  ASSERT_EQ(split.size(), nb.size());
+  const std::size_t n = nb.size();
+  std::vector<int> wall(n);
+  for (std::size_t q = 0; q < n; ++q) wall[q] = c.s.wall[nb.order()[q]] >= 0;
+  auto group = [&](std::int32_t s, std::int32_t t) { return wall[s] + wall[t]; };
+  std::vector<std::int64_t> ends;
+  nb.group_rows(3, group, ends);
+  ASSERT_EQ(ends.size(), 3 * n);
   const auto& off = nb.offsets();
-  long kept = 0, moved = 0;
-  for (std::size_t q = 0; q < nb.size(); ++q) {
-    std::vector<std::uint32_t> want_head, want_tail;
-    for (std::int64_t k = off[q]; k < off[q + 1]; ++k) {
-      const bool in = keep[q] && keep[FluidNeighbors::slot(before[k])];
-      (in ? want_head : want_tail).push_back(before[k]);
+  long count[3] = {0, 0, 0}, reordered = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    std::int64_t begin = off[q];
+    for (int g = 0; g < 3; ++g) {
+      std::vector<std::uint32_t> want;
+      for (std::int64_t k = off[q]; k < off[q + 1]; ++k)
+        if (group(static_cast<std::int32_t>(q), FluidNeighbors::slot(before[k])) == g)
+          want.push_back(before[k]);
+      const std::int64_t end = ends[g * n + q];
+      ASSERT_EQ(end - begin, static_cast<std::int64_t>(want.size()));
+      EXPECT_TRUE(std::equal(want.begin(), want.end(), nb.entries().begin() + begin));
+      count[g] += static_cast<long>(want.size());
+      begin = end;
     }
-    ASSERT_EQ(split[q], off[q] + static_cast<std::int64_t>(want_head.size()));
-    EXPECT_TRUE(std::equal(want_head.begin(), want_head.end(), nb.entries().begin() + off[q]));
-    EXPECT_TRUE(std::equal(want_tail.begin(), want_tail.end(), nb.entries().begin() + split[q]));
-    kept += static_cast<long>(want_head.size());
-    if (keep[q]) moved += static_cast<long>(want_tail.size());
+    ASSERT_EQ(begin, off[q + 1]);
+    reordered += !std::equal(before.begin() + off[q], before.begin() + off[q + 1],
+                             nb.entries().begin() + off[q]);
   }
-  EXPECT_GT(kept, 0);
-  EXPECT_GT(moved, 0);  // fluid rows with wall neighbours: something was reordered
+  EXPECT_GT(count[0], 0);
+  EXPECT_GT(count[1], 0);
+  EXPECT_GT(count[2], 0);
+  EXPECT_GT(reordered, 0);  // fluid rows with wall neighbours: something was reordered
 }
 
 // The row partition of a state with rigid particles follows a change of the particles' kinds

@@ -276,31 +276,28 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
   ++builds_;
 }
 
-void FluidNeighbors::partition_rows(const std::uint8_t* keep, std::vector<std::int64_t>& split) {
+void FluidNeighbors::group_rows(int n_groups,
+                                const std::function<int(std::int32_t, std::int32_t)>& group,
+                                std::vector<std::int64_t>& ends) {
   const std::int64_t n = static_cast<std::int64_t>(order_.size());
-  split.resize(order_.size());
+  ends.resize(static_cast<std::size_t>(n_groups) * order_.size());
 #pragma omp parallel
   {
-    std::vector<std::uint32_t> rest;  // the entries that go after the split, per row
+    std::vector<std::vector<std::uint32_t>> parts(static_cast<std::size_t>(n_groups));
 #pragma omp for schedule(static)
     for (std::int64_t s = 0; s < n; ++s) {
+      for (auto& p : parts) p.clear();
       const std::int64_t b = offsets_[s], e = offsets_[s + 1];
-      if (!keep[s]) {
-        split[s] = b;
-        continue;
-      }
-      rest.clear();
+      for (std::int64_t k = b; k < e; ++k)
+        parts[static_cast<std::size_t>(group(static_cast<std::int32_t>(s), slot(entries_[k])))]
+            .push_back(entries_[k]);
       std::int64_t w = b;
-      for (std::int64_t k = b; k < e; ++k) {
-        const std::uint32_t v = entries_[k];
-        if (keep[slot(v)]) {
-          entries_[w++] = v;
-        } else {
-          rest.push_back(v);
-        }
+      for (int g = 0; g < n_groups; ++g) {
+        const auto& p = parts[static_cast<std::size_t>(g)];
+        std::copy(p.begin(), p.end(), entries_.begin() + w);
+        w += static_cast<std::int64_t>(p.size());
+        ends[static_cast<std::size_t>(g) * order_.size() + static_cast<std::size_t>(s)] = w;
       }
-      split[s] = w;
-      std::copy(rest.begin(), rest.end(), entries_.begin() + w);
     }
   }
 }

@@ -6,7 +6,7 @@
 //     arrays keep their order; only the fluid's internal scratch lives in slot order.
 //   * Rows. Row s lists every slot t > s whose minimum-image distance was below r_c + skin at the
 //     build (each pair once). Rows are contiguous in entries() from offsets()[s] to
-//     offsets()[s + 1]; within a row the slots increase, cell by cell, until partition_rows()
+//     offsets()[s + 1]; within a row the slots increase, cell by cell, until group_rows()
 //     reorders them.
 //   * Entries. An entry packs the slot t (low 26 bits) and the periodic image of the pair (high 6
 //     bits: n_k + 1 in {0, 1, 2} per direction, n_k = the number of box lengths that the build's
@@ -31,6 +31,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/box.hpp"
@@ -63,12 +64,14 @@ class FluidNeighbors {
   // Image shifts indexed by code: shifts()[4 c + k] for direction k (entry 3 is 0), 64 codes.
   const double* shifts() const { return shift_.data(); }
 
-  // Stable partition of the rows by a per-slot flag: each row s with keep[s] != 0 is reordered
-  // so that its entries t with keep[t] != 0 come first, both parts in their previous order, and
-  // split[s] (resized to size()) is the end of that first part; a row with keep[s] == 0 is left
-  // as it is, with split[s] = offsets()[s]. Pairs and images are unchanged; the result does
-  // not depend on the thread count. Lasts until the next rebuild.
-  void partition_rows(const std::uint8_t* keep, std::vector<std::int64_t>& split);
+  // Stable grouping of the rows: each row s is reordered so that its entries come in group order,
+  // group g = group(s, t) in [0, n_groups) of the entry's slot t, each group in its previous
+  // order; ends (resized to n_groups * size()) gets the end of group g of row s at
+  // ends[g * size() + s] (group g starts where g - 1 ends, group 0 at offsets()[s]). Pairs and
+  // images are unchanged; the result does not depend on the thread count. Lasts until the next
+  // rebuild. `group` is called concurrently (OpenMP) and must be pure.
+  void group_rows(int n_groups, const std::function<int(std::int32_t, std::int32_t)>& group,
+                  std::vector<std::int64_t>& ends);
 
   // The wrapped positions of the last build in the caller's numbering (empty before the first
   // build). update(box, build_positions(), y, stride, true) rebuilds exactly this list (same

@@ -47,7 +47,7 @@ template <class Kernel>
 void SphFluid<Kernel>::restore_neighbors(const std::vector<Vec3>& build_positions) {
   prepare(build_positions.size());
   nb_.update(box_, build_positions, pk_[0].y, 8, true);
-  split_ready_ = false;
+  grouped_ = false;
 }
 
 template <class Kernel>
@@ -67,33 +67,29 @@ bool SphFluid<Kernel>::densities(FluidState& s) {
   using clock = std::chrono::steady_clock;
   const clock::time_point t0 = clock::now();
   prepare(n);
-  if (nb_.update(box_, s.x, pk_[0].y, 8)) split_ready_ = false;
+  if (nb_.update(box_, s.x, pk_[0].y, 8)) grouped_ = false;
   const std::vector<std::int32_t>& order = nb_.order();
   const int ni = static_cast<int>(n);
 
   // particle kinds in slot order: -1 fluid, 0 / 1 wall side, 2 + k boundary of sphere k (only
-  // a state with rigid particles takes the scalar pair loop that knows them)
+  // a state with rigid particles takes the grouped force pass that knows them)
   bool walls = false;
   if (!s.wall.empty() || !s.sphere.empty()) {
     type_.resize(n);
-    if (fluid_slot_.size() != n) {
-      fluid_slot_.assign(n, 0);
-      split_ready_ = false;
-    }
     for (std::size_t q = 0; q < n; ++q) {
       const int i = order[q];
       type_[q] = s.is_sphere(i) ? 2 + s.sphere[i] : (s.is_wall(i) ? s.wall[i] : -1);
       walls = walls || type_[q] >= 0;
-      const std::uint8_t f = type_[q] < 0;
-      if (fluid_slot_[q] != f) split_ready_ = false;
-      fluid_slot_[q] = f;
     }
   }
-  // the fluid-fluid part of each row first, for the SIMD force pass: redone after every list
-  // build and whenever a slot's kind changed
-  if (walls && fast_ && !split_ready_) {
-    nb_.partition_rows(fluid_slot_.data(), split_);
-    split_ready_ = true;
+  // the rows grouped by kind of pair, for the force pass: redone after every list build and
+  // whenever a slot's kind changed
+  if (walls && fast_ && (!grouped_ || grouped_type_ != type_)) {
+    nb_.group_rows(
+        kPairGroups, [this](std::int32_t a, std::int32_t b) { return pair_group(a, b); },
+        group_end_);
+    grouped_type_ = type_;
+    grouped_ = true;
   }
   const clock::time_point t1 = clock::now();
   times_.neighbors += std::chrono::duration<double>(t1 - t0).count();
@@ -149,10 +145,47 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
   tq_.assign(static_cast<std::size_t>(fluid_detail::max_threads()) * nbody, Vec3::Zero());
   const int ni = static_cast<int>(n);
   const std::vector<std::int32_t>& order = nb_.order();
-  fluid_pairs::Rows rows = pair_rows();
-  // with rigid particles: SIMD up to each row's split, the scalar loop from there
-  const bool split = fast_ && walls;
-  if (split) rows.ends = split_.data();
+  const fluid_pairs::Rows rows = pair_rows();
+  // with rigid particles: the groups of the rows (fluid.hpp), three in SIMD, one scalar
+  const bool grouped = fast_ && walls;
+  auto group_end = [&](int g) { return group_end_.data() + static_cast<std::size_t>(g) * n; };
+  fluid_pairs::WallBc wbc;
+  fluid_pairs::SphereBc sbc;
+  if (grouped) {
+    wbc.z[0] = p_.wall_z[0];
+    wbc.z[1] = p_.wall_z[1];
+    wbc.speed[0] = -p_.wall_speed;
+    wbc.speed[1] = p_.wall_speed;
+    wbc.beta_max = p_.model.wall_beta_max;
+    wbc.floor = 1e-12 * k_.h();
+    body_pk_.assign(8 * nbody, 0.0);
+    for (std::size_t k = 0; k < nbody; ++k) {
+      const FluidBody& b = s.bodies[k];
+      double* d = body_pk_.data() + 8 * k;
+      d[0] = b.v[0];
+      d[1] = b.v[1];
+      d[2] = b.v[2];
+      d[3] = b.a;
+      d[4] = b.w[0];
+      d[5] = b.w[1];
+      d[6] = b.w[2];
+    }
+    body_off_.assign(nbody > 0 ? 4 * (n + 1) : 0, 0.0);
+    if (nbody > 0) {
+      for (int q = 0; q < ni; ++q) {
+        if (type_[q] < 2) continue;
+        const Vec3 o =
+            box_.min_image(Vec3(pk_[q].y[0], pk_[q].y[1], pk_[q].y[2]) - s.bodies[type_[q] - 2].x);
+        std::copy(o.data(), o.data() + 3, body_off_.data() + 4 * static_cast<std::size_t>(q));
+      }
+    }
+    sbc.body = body_pk_.data();
+    sbc.offset = body_off_.data();
+    sbc.floor = sphere_bc_.floor;
+    sbc.beta_max = sphere_bc_.beta_max;
+    sbc.rigid = sphere_bc_.rigid;
+    tq_simd_.assign(static_cast<std::size_t>(fluid_detail::max_threads()) * 3 * nbody, 0.0);
+  }
   acc.resize(n);
   const sph_terms::ViscousCoefficients vc =
       sph_terms::viscous_coefficients(p_.model.viscous_form(), p_.eta, p_.model.bulk_viscosity);
@@ -167,10 +200,28 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
     std::fill(b + 4 * static_cast<std::size_t>(lo), b + 4 * (n + 1), 0.0);
     wf_[2 * t] = wf_[2 * t + 1] = Vec3::Zero();
     Vec3* torq = tq_.data() + static_cast<std::size_t>(t) * nbody;
-    if (fast_) fluid_pairs::force_rows(rows, kc_, vc.a, vc.b, lo, hi, b);
-    if (!fast_ || walls) {
-      force_rows_scalar(lo, hi, split ? split_.data() : nullptr, b, walls, vc, wf_[2 * t],
-                        wf_[2 * t + 1], torq);
+    if (grouped) {
+      fluid_pairs::Rows part = rows;
+      part.ends = group_end(kFluidFluid);
+      fluid_pairs::force_rows(part, kc_, vc.a, vc.b, lo, hi, b);
+      part.begins = group_end(kFluidFluid);
+      part.ends = group_end(kFluidWall);
+      double wall[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+      fluid_pairs::wall_rows(part, kc_, vc.a, vc.b, type_.data(), wbc, lo, hi, b, wall);
+      wf_[2 * t] += Vec3(wall[0], wall[1], wall[2]);
+      wf_[2 * t + 1] += Vec3(wall[3], wall[4], wall[5]);
+      if (nbody > 0) {
+        part.begins = group_end(kFluidWall);
+        part.ends = group_end(kFluidSphere);
+        fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, lo, hi, b,
+                                 tq_simd_.data() + static_cast<std::size_t>(t) * 3 * nbody);
+      }
+      force_rows_scalar(lo, hi, group_end(kFluidSphere), group_end(kRigidRigid), b, walls, vc,
+                        wf_[2 * t], wf_[2 * t + 1], torq);
+    } else if (fast_) {
+      fluid_pairs::force_rows(rows, kc_, vc.a, vc.b, lo, hi, b);
+    } else {
+      force_rows_scalar(lo, hi, nullptr, nullptr, b, walls, vc, wf_[2 * t], wf_[2 * t + 1], torq);
     }
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -202,8 +253,13 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       acc[i] = Vec3::Zero();
     }
     for (int u = 0; u < team_; ++u)  // thread order
-      for (std::size_t k = 0; k < s.bodies.size(); ++k)
-        s.body_torque[k] += tq_[static_cast<std::size_t>(u) * s.bodies.size() + k];
+      for (std::size_t k = 0; k < nbody; ++k) {
+        s.body_torque[k] += tq_[static_cast<std::size_t>(u) * nbody + k];
+        if (grouped) {
+          const double* d = tq_simd_.data() + (static_cast<std::size_t>(u) * nbody + k) * 3;
+          s.body_torque[k] += Vec3(d[0], d[1], d[2]);
+        }
+      }
   }
   s.wall_force[0] = s.wall_force[1] = Vec3::Zero();
   for (int u = 0; u < team_; ++u) {  // thread order
@@ -253,10 +309,13 @@ void SphFluid<Kernel>::kick(FluidState& s, const std::vector<Vec3>& acc, double 
 
 template <class Kernel>
 std::size_t SphFluid<Kernel>::memory_bytes() const {
-  std::size_t b = sizeof(*this) + nb_.memory_bytes() + pk_.capacity() * sizeof(Packed) +
-                  type_.capacity() * sizeof(std::int32_t) + part_.capacity() * sizeof(int) +
-                  split_.capacity() * sizeof(std::int64_t) + fluid_slot_.capacity() +
-                  wf_.capacity() * sizeof(Vec3) + buf_.capacity() * sizeof(std::vector<double>);
+  std::size_t b =
+      sizeof(*this) + nb_.memory_bytes() + pk_.capacity() * sizeof(Packed) +
+      type_.capacity() * sizeof(std::int32_t) + part_.capacity() * sizeof(int) +
+      grouped_type_.capacity() * sizeof(std::int32_t) +
+      group_end_.capacity() * sizeof(std::int64_t) +
+      (body_pk_.capacity() + body_off_.capacity() + tq_simd_.capacity()) * sizeof(double) +
+      wf_.capacity() * sizeof(Vec3) + buf_.capacity() * sizeof(std::vector<double>);
   for (const auto& v : buf_) b += v.capacity() * sizeof(double);
   return b;
 }

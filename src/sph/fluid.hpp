@@ -25,11 +25,13 @@
 // summed per particle in thread order. The result is bitwise repeatable for a fixed thread count;
 // other thread counts differ by the order of the sums only (round-off). The built-in kernels
 // (QuinticSpline, WendlandC2) take the SIMD passes of fluid_pairs.hpp; other kernels a scalar
-// loop with the same formulas. In a state with rigid (wall or sphere boundary) particles, each
-// row of a fluid particle is partitioned after a list build so that its fluid neighbours come
-// first (FluidNeighbors::partition_rows): the force pass takes that part in SIMD and the rest
-// (fluid-rigid pairs, and the rows of rigid particles) in the scalar loop that knows the
-// boundary conditions. The density pass takes whole rows in any case.
+// loop with the same formulas. In a state with rigid (wall or sphere boundary) particles, the
+// rows are grouped after a list build, and whenever a particle's kind changed, by the kind of
+// pair (FluidNeighbors::group_rows): fluid-fluid, fluid-wall, fluid-sphere, rigid pairs that
+// interact, and pairs that never do (wall-wall, within one sphere). The force pass takes the
+// first three groups in SIMD (fluid_pairs.hpp: the plain pair force, and the wall and sphere
+// no-slip written out lane by lane), the fourth in the scalar loop that knows every kind of
+// pair, and skips the last. The density pass takes whole rows in any case.
 //
 // The member functions are compiled once, in sph/fluid.cpp, for the two kernels (QuinticSpline,
 // WendlandC2), so OpenMP stays private to the library.
@@ -176,9 +178,14 @@ class SphFluid {
   std::vector<Packed> pk_;                // slot order, plus the dummy at n
   std::vector<std::vector<double>> buf_;  // per thread: 4 (n + 1) doubles
   std::vector<std::int32_t> type_;        // per slot: -1 fluid, 0 / 1 wall side, 2 + sphere
-  std::vector<std::uint8_t> fluid_slot_;  // per slot: 1 fluid (the kinds of the last state)
-  std::vector<std::int64_t> split_;       // per row: end of its fluid-fluid part
-  bool split_ready_ = false;              // split_ matches the list and fluid_slot_
+  // The row groups (kPairGroups of them, in this order) of the force pass with rigid particles
+  enum PairGroup { kFluidFluid, kFluidWall, kFluidSphere, kRigidRigid, kNoPair, kPairGroups };
+  std::vector<std::int32_t> grouped_type_;  // type_ when the rows were grouped
+  std::vector<std::int64_t> group_end_;     // group_end_[g n + s]: end of group g in row s
+  bool grouped_ = false;                    // group_end_ matches the list and grouped_type_
+  std::vector<double> body_pk_;             // per sphere: V, a, W, 0 (fluid_pairs::SphereBc)
+  std::vector<double> body_off_;            // per slot (and the dummy): x_c - X, 0
+  std::vector<double> tq_simd_;             // per thread and sphere: the SIMD pass's torque
   FluidPassTimes times_;
   const std::vector<FluidBody>* bodies_ = nullptr;  // the state's spheres during a force pass
   std::vector<Vec3> tq_;                            // per thread and sphere: torque
@@ -201,12 +208,15 @@ class SphFluid {
   // Scalar density pass (kernels without a SIMD form), same contract as fluid_pairs.
   void density_rows_scalar(int lo, int hi, double* b) const;
 
-  // Scalar force pass: other kernels, and states with rigid particles (fluid-wall pairs with the
-  // mirrored pressure and density and the extrapolated velocity; wall-wall pairs skipped). Row q
-  // from begin[q] on (the part after the SIMD pass's split), or whole with begin = nullptr.
-  void force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b, bool walls,
-                         const sph_terms::ViscousCoefficients& vc, Vec3& wf0, Vec3& wf1,
-                         Vec3* torq) const;
+  // Scalar force pass: every kind of pair (fluid-wall pairs with the mirrored pressure and
+  // density and the extrapolated velocity, fluid-sphere pairs with the sphere no-slip, rigid
+  // pairs; wall-wall pairs and pairs within a sphere skipped): other kernels, and the rigid
+  // pairs' group. Row q over [begin[q], end[q]), or whole with begin = end = nullptr.
+  void force_rows_scalar(int lo, int hi, const std::int64_t* begin, const std::int64_t* end,
+                         double* b, bool walls, const sph_terms::ViscousCoefficients& vc, Vec3& wf0,
+                         Vec3& wf1, Vec3* torq) const;
+  // The kind of pair (s, t) of slots, by type_ (kFluidFluid ... kNoPair).
+  int pair_group(std::int32_t s, std::int32_t t) const;
 };
 
 }  // namespace sphlub

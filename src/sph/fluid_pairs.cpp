@@ -165,6 +165,26 @@ void force_rows(const Rows& rows, const KernelCoeffs& k, double a, double b, int
   }
 }
 
+void wall_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+               const std::int32_t* kind, const WallBc& bc, int s_begin, int s_end, double* buf4,
+               double wall[6]) {
+  if (kUseAvx2) {
+    avx2::wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall);
+  } else {
+    sse2::wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall);
+  }
+}
+
+void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                 const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
+                 double* torque) {
+  if (kUseAvx2) {
+    avx2::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
+  } else {
+    sse2::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
+  }
+}
+
 int simd_lanes() {
   return kUseAvx2 ? 4 : 2;
 }
@@ -209,6 +229,16 @@ void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_en
 void force_rows(const Rows& rows, const KernelCoeffs& k, double a, double b, int s_begin, int s_end,
                 double* buf4) {
   generic::force_rows_impl(rows, k, a, b, s_begin, s_end, buf4);
+}
+void wall_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+               const std::int32_t* kind, const WallBc& bc, int s_begin, int s_end, double* buf4,
+               double wall[6]) {
+  generic::wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall);
+}
+void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                 const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
+                 double* torque) {
+  generic::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
 }
 int simd_lanes() {
   return 1;

@@ -38,14 +38,50 @@ struct Rows {
   const double* shifts = nullptr;  // FluidNeighbors::shifts()
   const double* pk = nullptr;
   std::int32_t dummy = 0;  // slot of the dummy (= number of particles)
-  // Optional end of each row's part that the pass takes, entries [offsets[s], ends[s]) (a
-  // FluidNeighbors::partition_rows split); nullptr: the whole row, up to offsets[s + 1].
+  // Optional part of each row that the pass takes, entries [begins[s], ends[s]) (groups of a
+  // FluidNeighbors::group_rows); nullptr: from offsets[s], up to offsets[s + 1].
+  const std::int64_t* begins = nullptr;
   const std::int64_t* ends = nullptr;
 };
 
 void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_end, double* buf);
 void force_rows(const Rows& rows, const KernelCoeffs& k, double a, double b, int s_begin, int s_end,
                 double* buf4);
+
+// The pairs of a fluid particle and a rigid particle, with the boundary conditions of
+// sph/boundary_terms.hpp written out lane by lane. `kind` per slot: -1 fluid, 0 / 1 wall side,
+// 2 + k boundary particle of sphere k (the dummy's entry is not read). The rows' parts taken hold
+// only such pairs: in a fluid particle's row rigid neighbours, in a rigid particle's row fluid
+// neighbours. Force on the fluid particle f, -f on the rigid one (as the scalar loop:
+// buf4[4 t + k] -= f_k for t the second particle of the pair, the row's sum to its own entry).
+//
+// Walls (Morris, Fox & Zhu 1997): the wall particle carries the fluid particle's pressure and
+// density and the velocity that makes v = beta (v_f - v_wall), beta = min(beta_max, 1 + s_B /
+// max(s_f, floor)), s the distances to the wall plane; -f is added to wall[3 side + k] (the
+// force of the pass on each wall).
+struct WallBc {
+  double z[2] = {0.0, 0.0};      // the planes of sides 0 and 1
+  double speed[2] = {0.0, 0.0};  // their velocity along x
+  double beta_max = 1.5, floor = 0.0;
+};
+void wall_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+               const std::int32_t* kind, const WallBc& bc, int s_begin, int s_end, double* buf4,
+               double wall[6]);
+
+// Spheres (physics.md 2.5, sph_terms::sphere_relative_velocity and sphere_torque): `body` holds
+// 8 doubles per sphere k, (V, a, W, 0); `offset` 4 per slot, x_c - X of a boundary particle
+// c from its sphere's centre (minimum image; other slots unread). The fluid particle from the
+// centre is taken as x_f - X = r_fc + offset_c. The torque on sphere k is added to
+// torque[3 k + 0..2].
+struct SphereBc {
+  const double* body = nullptr;
+  const double* offset = nullptr;
+  double floor = 0.0, beta_max = 0.0;
+  bool rigid = true;
+};
+void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                 const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
+                 double* torque);
 
 // SIMD width in use (2 or 4; 1 without x86 SIMD). SPHLUB_FLUID_SIMD=2 in the environment
 // forces the SSE2 path (read once).

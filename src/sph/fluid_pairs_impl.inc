@@ -48,6 +48,9 @@ inline vd kernel_f(vd r, vd rinv, const KernelCoeffs& kc) {
   }
 }
 
+inline std::int64_t row_begin(const Rows& R, int s) {
+  return R.begins != nullptr ? R.begins[s] : R.offsets[s];
+}
 inline std::int64_t row_end(const Rows& R, int s) {
   return R.ends != nullptr ? R.ends[s] : R.offsets[s + 1];
 }
@@ -77,15 +80,52 @@ inline const std::uint32_t* pad_tail(const std::uint32_t* e, int m, const Rows& 
   return tail;
 }
 
+// Calls fn(codes) for each chunk of kW entries of row s's part, the last one padded.
+template <class Fn>
+inline void for_chunks(const Rows& R, int s, Fn&& fn) {
+  const std::int64_t b = row_begin(R, s);
+  const int m = static_cast<int>(row_end(R, s) - b);
+  const std::uint32_t* e = R.entries + b;
+  int k = 0;
+  for (; k + kW <= m; k += kW) fn(e + k);
+  if (k < m) {
+    std::uint32_t tail[kW];
+    fn(pad_tail(e + k, m - k, R, tail));
+  }
+}
+
+// The pair geometry of a chunk: r = y_s - y_t (with the image), r2, 1/r, r and F(r), F = 0 for
+// coincident particles (r2 = 0: they exert nothing, as the scalar loops).
+struct PairGeometry {
+  vd dx, dy, dz, r2, rinv, F;
+};
+template <KernelKind K>
+inline PairGeometry pair_geometry(vd xi, vd yi, vd zi, vd X, vd Y, vd Z, const KernelCoeffs& kc) {
+  const vd zero = {}, one = bcast(1.0);
+  PairGeometry g;
+  g.dx = xi - X;
+  g.dy = yi - Y;
+  g.dz = zi - Z;
+  g.r2 = g.dx * g.dx + g.dy * g.dy + g.dz * g.dz;
+  const auto pos = g.r2 > zero;
+  const vd r2s = pos ? g.r2 : one;
+  g.rinv = one / vsqrt(r2s);
+  g.F = pos ? kernel_f<K>(r2s * g.rinv, g.rinv, kc) : zero;
+  return g;
+}
+
+inline vd vabs(vd v) {
+  const vd z = {};
+  return v < z ? -v : v;
+}
+
 template <KernelKind K>
 void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_end, double* buf) {
   for (int s = s_begin; s < s_end; ++s) {
     const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]);
     vd sum = {};
-    const std::uint32_t* e = R.entries + R.offsets[s];
-    const int m = static_cast<int>(row_end(R, s) - R.offsets[s]);
-    auto chunk = [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z;
@@ -95,63 +135,243 @@ void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_en
       const vd w = kernel_w<K>(r, kc);
       sum += w;
       for (int l = 0; l < kW; ++l) buf[c.slot[l]] += w[l];
-    };
-    int k = 0;
-    for (; k + kW <= m; k += kW) chunk(e + k);
-    if (k < m) {
-      std::uint32_t tail[kW];
-      chunk(pad_tail(e + k, m - k, R, tail));
-    }
+    });
     buf[s] += hsum(sum);
   }
+}
+
+// The pair force of fluid_pairs.hpp with pd2_sum = P_i + P_j and w = F/(d_i d_j):
+// f = [pd2_sum F - w b (r.v)/r2] r - w a v.
+struct Force {
+  vd x, y, z;
+};
+inline Force pair_force(vd pd2_sum, vd F, vd w, vd rx, vd ry, vd rz, vd rinv, vd vx, vd vy, vd vz,
+                        double a, double b) {
+  const vd rv = rx * vx + ry * vy + rz * vz;
+  const vd A = pd2_sum * F - (w * b) * (rv * (rinv * rinv));
+  const vd B = w * a;
+  return {A * rx - B * vx, A * ry - B * vy, A * rz - B * vz};
+}
+
+inline void scatter(const Chunk& c, double* buf4, vd fx, vd fy, vd fz) {  // buf[t] -= f
+  double* dst[kW];
+  for (int l = 0; l < kW; ++l) dst[l] = buf4 + 4 * static_cast<std::ptrdiff_t>(c.slot[l]);
+  scatter_sub(dst, fx, fy, fz);
+}
+
+inline void add_row(double* buf4, int s, vd sx, vd sy, vd sz) {
+  double* bs = buf4 + 4 * static_cast<std::ptrdiff_t>(s);
+  bs[0] += hsum(sx);
+  bs[1] += hsum(sy);
+  bs[2] += hsum(sz);
 }
 
 template <KernelKind K>
 void force_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b, int s_begin, int s_end,
                   double* buf4) {
-  const vd zero = {}, one = bcast(1.0);
   for (int s = s_begin; s < s_end; ++s) {
     const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     vd sx = {}, sy = {}, sz = {};
-    const std::uint32_t* e = R.entries + R.offsets[s];
-    const int m = static_cast<int>(row_end(R, s) - R.offsets[s]);
-    auto chunk = [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
       gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
-      const vd dx = xi - X, dy = yi - Y, dz = zi - Z;
-      const vd r2 = dx * dx + dy * dy + dz * dz;
-      const auto pos = r2 > zero;  // coincident particles exert nothing (as the pair loops did)
-      const vd r2s = pos ? r2 : one;
-      const vd rinv = one / vsqrt(r2s);
-      const vd r = r2s * rinv;
-      const vd F = pos ? kernel_f<K>(r, rinv, kc) : zero;
-      const vd vx = vxi - VX, vy = vyi - VY, vz = vzi - VZ;
-      const vd rv = dx * vx + dy * vy + dz * vz;
-      const vd w = F * idi * ID;
-      const vd A = (pdi + P) * F - (w * b) * (rv * (rinv * rinv));
-      const vd B = w * a;
-      const vd fx = A * dx - B * vx, fy = A * dy - B * vy, fz = A * dz - B * vz;
-      sx += fx;
-      sy += fy;
-      sz += fz;
-      double* dst[kW];
-      for (int l = 0; l < kW; ++l) dst[l] = buf4 + 4 * static_cast<std::ptrdiff_t>(c.slot[l]);
-      scatter_sub(dst, fx, fy, fz);
-    };
-    int k = 0;
-    for (; k + kW <= m; k += kW) chunk(e + k);
-    if (k < m) {
-      std::uint32_t tail[kW];
-      chunk(pad_tail(e + k, m - k, R, tail));
+      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      const Force f = pair_force(pdi + P, g.F, g.F * idi * ID, g.dx, g.dy, g.dz, g.rinv, vxi - VX,
+                                 vyi - VY, vzi - VZ, a, b);
+      sx += f.x;
+      sy += f.y;
+      sz += f.z;
+      scatter(c, buf4, f.x, f.y, f.z);
+    });
+    add_row(buf4, s, sx, sy, sz);
+  }
+}
+
+// Fluid-wall pairs (fluid_pairs.hpp, WallBc): f on the fluid particle A from the wall particle
+// B, r = x_A - x_B, v = beta (v_A - v_wall), P_B = P_A, d_B = d_A.
+template <KernelKind K>
+void wall_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                 const std::int32_t* kind, const WallBc& bc, int s_begin, int s_end, double* buf4,
+                 double wall[6]) {
+  const vd zero = {}, one = bcast(1.0), z0 = bcast(bc.z[0]), z1 = bcast(bc.z[1]);
+  const vd u0 = bcast(bc.speed[0]), u1 = bcast(bc.speed[1]);
+  vd wx[2] = {{}, {}}, wy[2] = {{}, {}}, wz[2] = {{}, {}};  // -f per side
+  for (int s = s_begin; s < s_end; ++s) {
+    if (row_begin(R, s) == row_end(R, s)) continue;
+    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
+    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
+    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const bool fluid_row = kind[s] < 0;
+    vd sx = {}, sy = {}, sz = {};
+    for_chunks(R, s, [&](const std::uint32_t* codes) {
+      Chunk c;
+      decode(codes, R, c);
+      vd X, Y, Z, P, VX, VY, VZ, ID;
+      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
+      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      vd side = {};  // 1 on side 1
+      if (fluid_row) {
+        for (int l = 0; l < kW; ++l) side[l] = c.slot[l] != R.dummy && kind[c.slot[l]] == 1;
+      } else {
+        side = bcast(kind[s] == 1 ? 1.0 : 0.0);
+      }
+      const auto top = side > zero;
+      const vd zw = top ? z1 : z0, uw = top ? u1 : u0;
+      // A: the fluid particle (s in a fluid row, t in a wall row)
+      const vd sa = vabs((fluid_row ? zi : Z) - zw), sb = vabs((fluid_row ? Z : zi) - zw);
+      vd beta = one + sb / (sa > bcast(bc.floor) ? sa : bcast(bc.floor));
+      beta = beta < bcast(bc.beta_max) ? beta : bcast(bc.beta_max);
+      const vd vx = beta * ((fluid_row ? vxi : VX) - uw), vy = beta * (fluid_row ? vyi : VY),
+               vz = beta * (fluid_row ? vzi : VZ);
+      const vd pa = fluid_row ? pdi : P, ia = fluid_row ? idi : ID;
+      const vd sg = fluid_row ? one : -one;  // r = x_A - x_B = sg (y_s - y_t)
+      const Force f = pair_force(pa + pa, g.F, g.F * ia * ia, sg * g.dx, sg * g.dy, sg * g.dz,
+                                 g.rinv, vx, vy, vz, a, b);
+      if (fluid_row) {
+        sx += f.x;
+        sy += f.y;
+        sz += f.z;
+      } else {
+        scatter(c, buf4, -f.x, -f.y, -f.z);
+      }
+      wx[0] -= top ? zero : f.x;
+      wy[0] -= top ? zero : f.y;
+      wz[0] -= top ? zero : f.z;
+      wx[1] -= top ? f.x : zero;
+      wy[1] -= top ? f.y : zero;
+      wz[1] -= top ? f.z : zero;
+    });
+    if (fluid_row) add_row(buf4, s, sx, sy, sz);
+  }
+  for (int side = 0; side < 2; ++side) {
+    wall[3 * side] += hsum(wx[side]);
+    wall[3 * side + 1] += hsum(wy[side]);
+    wall[3 * side + 2] += hsum(wz[side]);
+  }
+}
+
+// Fluid-sphere pairs (fluid_pairs.hpp, SphereBc): fluid particle f, boundary particle c of
+// sphere k; r = r_fc = x_f - x_c, x_f from the centre = r_fc + offset_c.
+template <KernelKind K>
+void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                   const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end,
+                   double* buf4, double* torque) {
+  const vd zero = {}, one = bcast(1.0), fl = bcast(bc.floor), bm1 = bcast(bc.beta_max - 1.0);
+  for (int s = s_begin; s < s_end; ++s) {
+    if (row_begin(R, s) == row_end(R, s)) continue;
+    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
+    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
+    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const bool fluid_row = kind[s] < 0;
+    const int ks = fluid_row ? 0 : kind[s] - 2;
+    vd sx = {}, sy = {}, sz = {}, tx = {}, ty = {}, tz = {};
+    for_chunks(R, s, [&](const std::uint32_t* codes) {
+      Chunk c;
+      decode(codes, R, c);
+      vd X, Y, Z, P, VX, VY, VZ, ID;
+      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
+      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      // per lane: the boundary particle's offset and its sphere (V, a, W)
+      int kl[kW];
+      vd ox = {}, oy = {}, oz = {}, bvx = {}, bvy = {}, bvz = {}, ba = {}, bwx = {}, bwy = {},
+         bwz = {};
+      for (int l = 0; l < kW; ++l) {
+        const int cs = fluid_row ? c.slot[l] : s;
+        kl[l] = fluid_row ? (cs != R.dummy ? kind[cs] - 2 : 0) : ks;
+        const double* o = bc.offset + 4 * static_cast<std::ptrdiff_t>(cs);
+        const double* bd = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l]);
+        ox[l] = o[0];
+        oy[l] = o[1];
+        oz[l] = o[2];
+        bvx[l] = bd[0];
+        bvy[l] = bd[1];
+        bvz[l] = bd[2];
+        ba[l] = bd[3];
+        bwx[l] = bd[4];
+        bwy[l] = bd[5];
+        bwz[l] = bd[6];
+      }
+      const vd sg = fluid_row ? one : -one;  // r_fc = sg (y_s - y_t)
+      const vd rx = sg * g.dx, ry = sg * g.dy, rz = sg * g.dz;
+      const vd fvx = fluid_row ? vxi : VX, fvy = fluid_row ? vyi : VY, fvz = fluid_row ? vzi : VZ;
+      const vd cvx = fluid_row ? VX : vxi, cvy = fluid_row ? VY : vyi, cvz = fluid_row ? VZ : vzi;
+      const vd pf = fluid_row ? pdi : P, idf = fluid_row ? idi : ID;
+      const vd xfx = rx + ox, xfy = ry + oy, xfz = rz + oz;
+      const vd rf2 = xfx * xfx + xfy * xfy + xfz * xfz;
+      const auto nz = rf2 > zero;
+      const vd rf = vsqrt(nz ? rf2 : one);
+      const vd irf = one / rf;
+      const auto outside = nz & (rf - ba > zero);
+      const vd nx = xfx * irf, ny = xfy * irf, nzv = xfz * irf;
+      const vd dcs = ba - (ox * nx + oy * ny + oz * nzv);
+      const vd dfs = rf - ba;
+      const vd q = vmax0(dcs) / (dfs > fl ? dfs : fl);
+      const vd beta = one + (q < bm1 ? q : bm1);
+      // W x r_fc (the rigid form's rotation part, and the rigid torque's subtraction)
+      const vd wrx = bwy * rz - bwz * ry, wry = bwz * rx - bwx * rz, wrz = bwx * ry - bwy * rx;
+      vd vx, vy, vz;
+      if (bc.rigid) {  // beta (v_f - V - W x x_f) + W x r_fc
+        const vd ux = bvx + (bwy * xfz - bwz * xfy), uy = bvy + (bwz * xfx - bwx * xfz),
+                 uz = bvz + (bwx * xfy - bwy * xfx);
+        vx = beta * (fvx - ux) + wrx;
+        vy = beta * (fvy - uy) + wry;
+        vz = beta * (fvz - uz) + wrz;
+      } else {  // beta (v_f - V - W x (a n))
+        const vd anx = ba * nx, any = ba * ny, anz = ba * nzv;
+        vx = beta * (fvx - (bvx + (bwy * anz - bwz * any)));
+        vy = beta * (fvy - (bvy + (bwz * anx - bwx * anz)));
+        vz = beta * (fvz - (bvz + (bwx * any - bwy * anx)));
+      }
+      vx = outside ? vx : fvx - cvx;
+      vy = outside ? vy : fvy - cvy;
+      vz = outside ? vz : fvz - cvz;
+      const vd w = g.F * idf * idf;
+      const Force f = pair_force(pf + pf, g.F, w, rx, ry, rz, g.rinv, vx, vy, vz, a, b);
+      // torque -arm x f', arm = a n outside (x_c - X inside); f' = f - f_rigid for the rigid form
+      // outside, f_rigid = -w (a W x r + b (r.(W x r))/r2 r)
+      const vd arx = outside ? ba * nx : ox, ary = outside ? ba * ny : oy,
+               arz = outside ? ba * nzv : oz;
+      vd gx = f.x, gy = f.y, gz = f.z;
+      if (bc.rigid) {
+        const Force fr = pair_force(zero, zero, w, rx, ry, rz, g.rinv, wrx, wry, wrz, a, b);
+        gx = outside ? gx - fr.x : gx;  // fr = f_rigid
+        gy = outside ? gy - fr.y : gy;
+        gz = outside ? gz - fr.z : gz;
+      }
+      const vd qx = ary * gz - arz * gy, qy = arz * gx - arx * gz, qz = arx * gy - ary * gx;
+      if (fluid_row) {
+        sx += f.x;
+        sy += f.y;
+        sz += f.z;
+        scatter(c, buf4, f.x, f.y, f.z);
+        for (int l = 0; l < kW; ++l) {
+          if (c.slot[l] == R.dummy) continue;
+          double* tk = torque + 3 * static_cast<std::ptrdiff_t>(kl[l]);
+          tk[0] -= qx[l];
+          tk[1] -= qy[l];
+          tk[2] -= qz[l];
+        }
+      } else {
+        sx -= f.x;
+        sy -= f.y;
+        sz -= f.z;
+        scatter(c, buf4, -f.x, -f.y, -f.z);
+        tx -= qx;
+        ty -= qy;
+        tz -= qz;
+      }
+    });
+    add_row(buf4, s, sx, sy, sz);
+    if (!fluid_row) {
+      double* tk = torque + 3 * static_cast<std::ptrdiff_t>(ks);
+      tk[0] += hsum(tx);
+      tk[1] += hsum(ty);
+      tk[2] += hsum(tz);
     }
-    double* bs = buf4 + 4 * static_cast<std::ptrdiff_t>(s);
-    bs[0] += hsum(sx);
-    bs[1] += hsum(sy);
-    bs[2] += hsum(sz);
   }
 }
 
@@ -169,5 +389,25 @@ void force_rows_impl(const Rows& R, const KernelCoeffs& kc, double a, double b, 
     force_rows_t<KernelKind::kQuintic>(R, kc, a, b, s0, s1, buf4);
   } else {
     force_rows_t<KernelKind::kWendlandC2>(R, kc, a, b, s0, s1, buf4);
+  }
+}
+
+void wall_rows_impl(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                    const std::int32_t* kind, const WallBc& bc, int s0, int s1, double* buf4,
+                    double wall[6]) {
+  if (kc.kind == KernelKind::kQuintic) {
+    wall_rows_t<KernelKind::kQuintic>(R, kc, a, b, kind, bc, s0, s1, buf4, wall);
+  } else {
+    wall_rows_t<KernelKind::kWendlandC2>(R, kc, a, b, kind, bc, s0, s1, buf4, wall);
+  }
+}
+
+void sphere_rows_impl(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                      const std::int32_t* kind, const SphereBc& bc, int s0, int s1, double* buf4,
+                      double* torque) {
+  if (kc.kind == KernelKind::kQuintic) {
+    sphere_rows_t<KernelKind::kQuintic>(R, kc, a, b, kind, bc, s0, s1, buf4, torque);
+  } else {
+    sphere_rows_t<KernelKind::kWendlandC2>(R, kc, a, b, kind, bc, s0, s1, buf4, torque);
   }
 }

@@ -33,9 +33,10 @@ void SphFluid<Kernel>::density_rows_scalar(int lo, int hi, double* b) const {
 }
 
 template <class Kernel>
-void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* begin, double* b,
-                                         bool walls, const sph_terms::ViscousCoefficients& vc,
-                                         Vec3& wf0, Vec3& wf1, Vec3* torq) const {
+void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* begin,
+                                         const std::int64_t* end, double* b, bool walls,
+                                         const sph_terms::ViscousCoefficients& vc, Vec3& wf0,
+                                         Vec3& wf1, Vec3* torq) const {
   const double rc2 = k_.support() * k_.support();
   const auto& off = nb_.offsets();
   const auto& ent = nb_.entries();
@@ -43,12 +44,13 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
   Vec3* wf[2] = {&wf0, &wf1};
   for (int q = lo; q < hi; ++q) {
     const std::int64_t k0 = begin != nullptr ? begin[q] : off[q];
-    if (k0 == off[q + 1]) continue;
+    const std::int64_t k1 = end != nullptr ? end[q] : off[q + 1];
+    if (k0 == k1) continue;
     const Packed& P = pk_[q];
     const int tq = walls ? type_[q] : -1;
     const Vec3 yq(P.y[0], P.y[1], P.y[2]), vq(P.v[0], P.v[1], P.v[2]);
     Vec3 sum = Vec3::Zero();
-    for (std::int64_t k = k0; k < off[q + 1]; ++k) {
+    for (std::int64_t k = k0; k < k1; ++k) {
       const int t = FluidNeighbors::slot(ent[k]);
       const int tt = walls ? type_[t] : -1;
       // rigid pairs: walls with walls and a sphere with itself never interact; different
@@ -144,12 +146,25 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
 
 template void SphFluid<QuinticSpline>::density_rows_scalar(int, int, double*) const;
 template void SphFluid<WendlandC2>::density_rows_scalar(int, int, double*) const;
-template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, const std::int64_t*, double*,
-                                                         bool,
+template <class Kernel>
+int SphFluid<Kernel>::pair_group(std::int32_t s, std::int32_t t) const {
+  const int a = type_[s], c = type_[t];
+  if (a < 0 && c < 0) return kFluidFluid;
+  if ((a < 0) != (c < 0)) return (a >= 2 || c >= 2) ? kFluidSphere : kFluidWall;
+  // two rigid particles: as the scalar loop decides
+  if ((a < 2 && c < 2) || a == c || !p_.model.sphere_sph_pairs) return kNoPair;
+  return kRigidRigid;
+}
+
+template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, const std::int64_t*,
+                                                         const std::int64_t*, double*, bool,
                                                          const sph_terms::ViscousCoefficients&,
                                                          Vec3&, Vec3&, Vec3*) const;
-template void SphFluid<WendlandC2>::force_rows_scalar(int, int, const std::int64_t*, double*, bool,
+template void SphFluid<WendlandC2>::force_rows_scalar(int, int, const std::int64_t*,
+                                                      const std::int64_t*, double*, bool,
                                                       const sph_terms::ViscousCoefficients&, Vec3&,
                                                       Vec3&, Vec3*) const;
+template int SphFluid<QuinticSpline>::pair_group(std::int32_t, std::int32_t) const;
+template int SphFluid<WendlandC2>::pair_group(std::int32_t, std::int32_t) const;
 
 }  // namespace sphlub
