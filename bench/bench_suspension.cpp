@@ -30,9 +30,9 @@ FluidRun& setup(int L) {
   auto& slot = cache[L];
   if (slot) return *slot;
   const std::string l = fmt::format("{}.0", L);
-  const Scene sc =
-      load_scene("sph_suspension", {"box.length=[" + l + ", " + l + ", " + l + "]",
-                                    "spheres.phi=0.4", "run.steps=1000", "output.progress=false"});
+  const Scene sc = load_scene("sph_suspension",
+                              {"box.length=[" + l + ", " + l + ", " + l + "]", "spheres.phi=0.4",
+                               "run.steps=100000", "output.progress=false"});
   slot = std::make_unique<FluidRun>(sc);
   return *slot;
 }

@@ -8,6 +8,7 @@
 //             at the step's start), spheres_sweeps (lubrication), spheres_repulsion (repulsion
 //             sub-steps), spheres_list (their neighbour list);
 //   coupling: placing the boundary particles.
+// list_builds: the fluid neighbour-list builds in the timed steps.
 #pragma once
 #include <benchmark/benchmark.h>
 
@@ -45,6 +46,8 @@ inline void suspension_part_counters(benchmark::State& state, const sphlub::Flui
   part("spheres_repulsion", sp_rep);
   part("spheres_list", sp_list);
   part("coupling", cp);
+  // fluid neighbour-list builds per step (steps = particle_steps over the particles)
+  state.counters["list_builds"] = static_cast<double>(t.fluid_list_builds - t0.fluid_list_builds);
 }
 
 }  // namespace sphlub_bench

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -171,8 +172,8 @@ struct Channel {
   FluidParams fp;
 };
 
-Channel channel(int nz, double dx, double jitter, std::uint64_t seed) {
-  const int nxy = 10, nw = 4;
+Channel channel(int nz, double dx, double jitter, std::uint64_t seed, int nxy = 10) {
+  const int nw = 4;
   Channel c;
   c.box.length = Vec3(nxy * dx, nxy * dx, (nz + 2 * nw) * dx);
   c.box.periodic = {true, true, false};
@@ -611,5 +612,88 @@ TEST(Sph, SpheresAgainstOracle) {
       EXPECT_LT((s2.body_force[b] - bf[b]).norm(), 1e-12 * bf[b].norm()) << b;
     }
     EXPECT_LT(total.norm(), 1e-12 * fmax * static_cast<double>(f.size()));
+  }
+}
+
+// A suspension between walls (one sphere 0.15 a above the bottom wall, a second 0.22 a from it
+// across the periodic x face): every group of the grouped force pass at once (fluid-fluid,
+// fluid-wall, fluid-sphere, sphere-sphere and sphere-wall boundary pairs), in SIMD on 1 and 2
+// threads, against the scalar loop over whole rows (SPHLUB_FLUID_SIMD=0), which composes the
+// evaluators of boundary_terms.hpp that the brute-force oracles above check: accelerations, the
+// forces on the walls, the spheres' forces and torques, to round-off.
+TEST(Sph, GroupedPassesMatchTheScalarLoopBetweenWalls) {
+  const double dx = 0.25;
+  Channel c = channel(16, dx, 0.2, 95, 16);  // 4 x 4 x 4 a channel
+  Spheres sp;
+  sp.add(Vec3(1.2, 2.0, 1.0 + 1.15), 1.0, 1.0);
+  sp.add(Vec3(3.4, 2.1, 2.4), 1.0, 1.0);
+  const SphereCarving carve = carve_spheres(c.box, c.s.x, sp, 4 * dx, 0.0);
+  std::mt19937_64 rng(96);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FluidState s;
+  for (std::size_t k = 0; k < sp.size(); ++k) {
+    FluidBody b;
+    b.x = sp.x[k];
+    b.v = Vec3(u(rng), u(rng), u(rng));
+    b.w = Vec3(u(rng), u(rng), u(rng));
+    b.a = sp.radius[k];
+    s.bodies.push_back(b);
+  }
+  for (std::size_t p = 0; p < c.s.x.size(); ++p) {
+    const int o = c.s.wall[p] >= 0 ? -1 : carve.owner[p];
+    if (o == SphereCarving::kRemoved) continue;
+    s.x.push_back(c.s.x[p]);
+    s.wall.push_back(c.s.wall[p]);
+    s.sphere.push_back(o >= 0 ? o : -1);
+    s.v.push_back(o >= 0 ? s.bodies[o].surface_velocity(carve.offset[p]) : c.s.v[p]);
+  }
+  ASSERT_GT(carve.boundary, 400);
+  for (const int variant : {0, 1, 2}) {
+    FluidParams fp = c.fp;
+    fp.model.viscous = variant == 1 ? "morris" : "espanol_revenga";
+    fp.model.sphere_extrapolation = variant == 1 ? "surface" : "rigid";
+    fp.model.sphere_beta_max = variant == 1 ? 1.5 : std::numeric_limits<double>::infinity();
+    fp.model.sphere_floor_over_dx = variant == 1 ? 0.0 : 0.5;
+    auto run = [&](const auto& k, bool simd, int threads, FluidState& st) {
+      set_threads(threads);
+      if (!simd) setenv("SPHLUB_FLUID_SIMD", "0", 1);
+      SphFluid fluid(fp, k, c.box, dx);
+      if (!simd) unsetenv("SPHLUB_FLUID_SIMD");
+      EXPECT_EQ(fluid.simd_kernel(), simd);
+      std::vector<Vec3> acc;
+      fluid.accelerations(st, acc);
+      set_threads(1);
+      return acc;
+    };
+    auto check = [&](const auto& k) {
+      FluidState ref = s, one = s, two = s;
+      const std::vector<Vec3> acc_ref = run(k, false, 1, ref);
+      for (FluidState* st : {&one, &two}) {
+        const std::vector<Vec3> acc = run(k, true, st == &one ? 1 : 2, *st);
+        EXPECT_LT(max_rel(acc, acc_ref), 1e-12) << variant;
+        for (int side = 0; side < 2; ++side)
+          EXPECT_LT((st->wall_force[side] - ref.wall_force[side]).norm(),
+                    1e-12 * ref.wall_force[side].norm())
+              << variant;
+        for (std::size_t b = 0; b < 2; ++b) {
+          EXPECT_LT((st->body_force[b] - ref.body_force[b]).norm(),
+                    1e-12 * ref.body_force[b].norm())
+              << variant;
+          EXPECT_LT((st->body_torque[b] - ref.body_torque[b]).norm(),
+                    1e-12 * ref.body_torque[b].norm())
+              << variant;
+        }
+      }
+      // the sphere-sphere and sphere-wall pairs carry force: switching them off changes it
+      FluidParams off = fp;
+      off.model.sphere_sph_pairs = false;
+      FluidState o = s;
+      SphFluid fluid(off, k, c.box, dx);
+      std::vector<Vec3> acc;
+      fluid.accelerations(o, acc);
+      EXPECT_GT((o.body_force[0] - ref.body_force[0]).norm(), 1e-6 * ref.body_force[0].norm());
+    };
+    check(QuinticSpline(4 * dx / 3.0));
+    check(WendlandC2(4 * dx / 2.0));
   }
 }

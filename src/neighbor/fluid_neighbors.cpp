@@ -63,25 +63,63 @@ bool FluidNeighbors::update(const Box& box, const std::vector<Vec3>& x, double* 
   bool rebuild = force || builds_ == 0 || x.size() != order_.size() ||
                  box.length != box_at_build_.length || box.periodic != box_at_build_.periodic;
   if (!rebuild) {
-    // Displacements since the build (minimum image, so a particle wrapped back into the box
-    // counts its true small displacement) and the current positions. Negated test: NaN
-    // rebuilds. The flag is an OR, the same for any thread count.
-    const double limit2 = 0.25 * skin_ * skin_;
+    // Displacements d since the build (minimum image, so a particle wrapped back into the box
+    // counts its true small displacement) and the current positions; per slab of the current z,
+    // the box of the displacements (componentwise min and max: exact, so the decision is the
+    // same for any thread count). Negated tests: NaN rebuilds.
     const double* rx = ref_.data();
     const double* ry = rx + n;
     const double* rz = ry + n;
-    int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved)
-    for (std::int64_t s = 0; s < n; ++s) {
-      const Vec3 r(rx[s], ry[s], rz[s]);
-      const Vec3 d = box.min_image(x[order_[s]] - r);
-      moved |= !(d.squaredNorm() <= limit2);
-      double* ys = y + stride * s;
-      ys[0] = r[0] + d[0];
-      ys[1] = r[1] + d[1];
-      ys[2] = r[2] + d[2];
+    const int ns = slabs_;
+    const double inv_w = ns > 1 ? ns / box.length[2] : 0.0;
+    const bool periodic_z = box.periodic[2] && ns > 1;
+    int nt = 1;
+#ifdef _OPENMP
+    nt = omp_get_max_threads();
+#endif
+    slab_box_.assign(static_cast<std::size_t>(nt) * ns * 6, 0.0);
+    for (std::size_t k = 0; k < slab_box_.size(); k += 6) {
+      for (int c = 0; c < 3; ++c) {
+        slab_box_[k + c] = std::numeric_limits<double>::infinity();
+        slab_box_[k + 3 + c] = -std::numeric_limits<double>::infinity();
+      }
     }
-    rebuild = moved != 0;
+    double d2max = 0.0;
+    int far = 0;
+    Vec3 far_limit = Vec3::Constant(std::numeric_limits<double>::infinity());
+    for (int c = 0; c < 3; ++c)
+      if (box.periodic[c]) far_limit[c] = 0.25 * box.length[c];
+#pragma omp parallel reduction(max : d2max) reduction(| : far)
+    {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      double* mine = slab_box_.data() + static_cast<std::size_t>(t) * ns * 6;
+#pragma omp for schedule(static)
+      for (std::int64_t s = 0; s < n; ++s) {
+        const Vec3 r(rx[s], ry[s], rz[s]);
+        const Vec3 d = box.min_image(x[order_[s]] - r);
+        d2max = std::max(d2max, d.squaredNorm());
+        far |= !(d.cwiseAbs().array() < far_limit.array()).all();
+        double* ys = y + stride * s;
+        ys[0] = r[0] + d[0];
+        ys[1] = r[1] + d[1];
+        ys[2] = r[2] + d[2];
+        // the slab of the current z: wrapped when z is periodic, else clamped (either way two
+        // particles closer than the slab width along z are in the same or adjacent slabs)
+        double q = ys[2] * inv_w;
+        if (periodic_z) q -= ns * std::floor(q / ns);
+        const int k = q > 0.0 ? static_cast<int>(std::min(q, ns - 1.0)) : 0;
+        double* bk = mine + 6 * k;
+        for (int c = 0; c < 3; ++c) {
+          bk[c] = std::min(bk[c], d[c]);
+          bk[3 + c] = std::max(bk[3 + c], d[c]);
+        }
+      }
+    }
+    rebuild = far != 0 || !(d2max == d2max);
+    if (!rebuild && !(4.0 * d2max <= skin_ * skin_)) rebuild = !slabs_keep_list(box, nt);
   }
   if (!rebuild) return false;
   build(box, x);
@@ -94,6 +132,46 @@ bool FluidNeighbors::update(const Box& box, const std::vector<Vec3>& x, double* 
     ys[2] = rx[s + 2 * n];
   }
   return true;
+}
+
+bool FluidNeighbors::slabs_keep_list(const Box& box, int threads) const {
+  // per slab: reference D = the centre of its displacement box, e = its half-diagonal (every
+  // displacement in the slab lies within e of D); empty slabs take no part
+  const int ns = slabs_;
+  std::vector<double> lo(3 * ns, std::numeric_limits<double>::infinity()),
+      hi(3 * ns, -std::numeric_limits<double>::infinity());
+  for (int t = 0; t < threads; ++t)
+    for (int k = 0; k < ns; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const double* bk = slab_box_.data() + (static_cast<std::size_t>(t) * ns + k) * 6;
+        lo[3 * k + c] = std::min(lo[3 * k + c], bk[c]);
+        hi[3 * k + c] = std::max(hi[3 * k + c], bk[3 + c]);
+      }
+  auto ref = [&](int k) {
+    return Vec3(0.5 * (lo[3 * k] + hi[3 * k]), 0.5 * (lo[3 * k + 1] + hi[3 * k + 1]),
+                0.5 * (lo[3 * k + 2] + hi[3 * k + 2]));
+  };
+  auto half = [&](int k) {
+    return 0.5 *
+           Vec3(hi[3 * k] - lo[3 * k], hi[3 * k + 1] - lo[3 * k + 1], hi[3 * k + 2] - lo[3 * k + 2])
+               .norm();
+  };
+  auto empty = [&](int k) { return !(lo[3 * k] <= hi[3 * k]); };
+  // the largest bound on |d_s - d_t| over pairs in the same or adjacent slabs (and across the
+  // periodic z face)
+  double worst = 0.0;
+  for (int k = 0; k < ns; ++k) {
+    if (empty(k)) continue;
+    worst = std::max(worst, 2.0 * half(k));
+    int next = k + 1;
+    if (next == ns) {
+      if (!box.periodic[2] || ns < 3) continue;
+      next = 0;
+    }
+    if (empty(next)) continue;
+    worst = std::max(worst, half(k) + half(next) + (ref(k) - ref(next)).norm());
+  }
+  return worst < skin_;
 }
 
 std::vector<Vec3> FluidNeighbors::build_positions() const {
@@ -111,6 +189,9 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
     throw std::invalid_argument("FluidNeighbors: more than 2^26 particles");
   }
   const int n = static_cast<int>(x.size());
+  // slabs along z of width >= r_c for the validity test of update()
+  const double nsz = box.length[2] / cutoff_;
+  slabs_ = std::isfinite(nsz) && nsz >= 2.0 ? static_cast<int>(std::min(nsz, 1024.0)) : 1;
 
   // Cells per direction (width >= rc/2); degenerate bounded directions get one cell.
   std::int64_t nc[3];
@@ -305,7 +386,8 @@ void FluidNeighbors::group_rows(int n_groups,
 std::size_t FluidNeighbors::memory_bytes() const {
   return sizeof(*this) + order_.capacity() * sizeof(std::int32_t) +
          offsets_.capacity() * sizeof(std::int64_t) + entries_.capacity() * sizeof(std::uint32_t) +
-         ref_.capacity() * sizeof(double) + cell_start_.capacity() * sizeof(std::int32_t);
+         ref_.capacity() * sizeof(double) + cell_start_.capacity() * sizeof(std::int32_t) +
+         slab_box_.capacity() * sizeof(double);
 }
 
 }  // namespace sphlub

@@ -19,9 +19,19 @@
 //     stays right. Since |r| < r_c + skin <= L/2 for every listed pair, y_s - y_t + shift is the
 //     minimum image separation (equal to Box::min_image up to the last bit).
 //
-// Rebuilt when any particle moved more than skin/2 since the last build, the particle count or
-// the box changed, or on request: then every pair now closer than r_c is listed (Verlet 1967;
-// Allen & Tildesley, Computer Simulation of Liquids, 2nd ed., sec. 5.3). Periodic directions need
+// Kept while no pair that was not listed can have come within r_c, i.e. while every relative
+// displacement since the build |d_s - d_t| stays below the skin for pairs that may now be that
+// close. Sufficient tests, either of which keeps the list: max |d| < skin/2 (Verlet 1967; Allen &
+// Tildesley, Computer Simulation of Liquids, 2nd ed., sec. 5.3), and the same test relative to a
+// reference displacement per slab along z (slabs of width >= r_c, by the current z: a pair
+// closer than r_c lies in one slab or two adjacent ones; the reference D_k is the centre of the
+// box of the slab's displacements, e_k its half-diagonal; the list stays while
+// e_k + e_k' + |D_k - D_k'| < skin for all equal or adjacent k, k'). The second lets the affine
+// part of a shear flow between walls (displacements growing along z) drop out: the list then
+// lasts while the neighbours' relative displacement stays below the skin, not the walls' own
+// travel. A displacement of a quarter of a periodic box length rebuilds in any case. Also rebuilt
+// when the particle count or the box changed, or on request: then every pair now closer than r_c
+// is listed. Periodic directions need
 // L >= 2 (r_c + skin) (std::invalid_argument otherwise), at most 2^26 particles.
 //
 // The build runs in parallel (OpenMP, when available) over blocks of cells, each block's rows
@@ -93,6 +103,11 @@ class FluidNeighbors {
   std::vector<std::uint32_t> entries_;
   std::vector<double> ref_;  // wrapped positions at the build, slot order: all x, all y, all z
   std::vector<std::int32_t> cell_start_;
+  int slabs_ = 1;                 // slabs along z of the validity test (set at a build)
+  std::vector<double> slab_box_;  // per thread and slab: min, max of the displacements
+
+  // The slab test of update() over the per-thread slab boxes of `threads` threads.
+  bool slabs_keep_list(const Box& box, int threads) const;
   alignas(32) std::array<double, 256> shift_{};
 
   void build(const Box& box, const std::vector<Vec3>& x);

@@ -68,8 +68,10 @@ void FluidRun::advance_by(double dt) {
   // the fluid's own pass timers, added as they advance over fn()
   auto fluid_parts = [&](auto& sph, auto&& fn) {
     const FluidPassTimes a = sph.pass_times();
+    const std::size_t builds = sph.neighbor_builds();
     fn();
     const FluidPassTimes& b = sph.pass_times();
+    timings_.fluid_list_builds += sph.neighbor_builds() - builds;
     timings_.fluid_neighbors += b.neighbors - a.neighbors;
     timings_.fluid_density += b.density - a.density;
     timings_.fluid_forces += b.forces - a.forces;

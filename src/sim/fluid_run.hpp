@@ -144,6 +144,7 @@ class FluidRun final : public Run {
     double fluid = 0.0, spheres = 0.0, coupling = 0.0;
     double fluid_neighbors = 0.0, fluid_density = 0.0, fluid_forces = 0.0;
     double sphere_sweeps = 0.0, sphere_substeps = 0.0, sphere_neighbors = 0.0;
+    std::size_t fluid_list_builds = 0;  // fluid neighbour-list builds (a count, not seconds)
   };
   const Timings& timings() const { return timings_; }
   // the rigid spheres (scene coordinates) of a suspension; empty for a fluid alone

@@ -2,6 +2,9 @@
 // instantiated for the built-in kernels at the end of this file.
 #include "sph/fluid.hpp"
 
+#include <cstdlib>
+#include <string>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -146,7 +149,7 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
   const int ni = static_cast<int>(n);
   const std::vector<std::int32_t>& order = nb_.order();
   const fluid_pairs::Rows rows = pair_rows();
-  // with rigid particles: the groups of the rows (fluid.hpp), three in SIMD, one scalar
+  // with rigid particles: the groups of the rows (fluid.hpp), each in its SIMD pass
   const bool grouped = fast_ && walls;
   auto group_end = [&](int g) { return group_end_.data() + static_cast<std::size_t>(g) * n; };
   fluid_pairs::WallBc wbc;
@@ -208,20 +211,22 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       part.ends = group_end(kFluidWall);
       double wall[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
       fluid_pairs::wall_rows(part, kc_, vc.a, vc.b, type_.data(), wbc, lo, hi, b, wall);
-      wf_[2 * t] += Vec3(wall[0], wall[1], wall[2]);
-      wf_[2 * t + 1] += Vec3(wall[3], wall[4], wall[5]);
-      if (nbody > 0) {
+      if (nbody > 0) {  // without spheres the last two groups are empty
+        double* tq = tq_simd_.data() + static_cast<std::size_t>(t) * 3 * nbody;
         part.begins = group_end(kFluidWall);
         part.ends = group_end(kFluidSphere);
-        fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, lo, hi, b,
-                                 tq_simd_.data() + static_cast<std::size_t>(t) * 3 * nbody);
+        fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, lo, hi, b, tq);
+        part.begins = group_end(kFluidSphere);
+        part.ends = group_end(kRigidRigid);
+        fluid_pairs::rigid_rows(part, kc_, vc.a, vc.b, type_.data(), body_off_.data(), lo, hi, b,
+                                wall, tq);
       }
-      force_rows_scalar(lo, hi, group_end(kFluidSphere), group_end(kRigidRigid), b, walls, vc,
-                        wf_[2 * t], wf_[2 * t + 1], torq);
+      wf_[2 * t] += Vec3(wall[0], wall[1], wall[2]);
+      wf_[2 * t + 1] += Vec3(wall[3], wall[4], wall[5]);
     } else if (fast_) {
       fluid_pairs::force_rows(rows, kc_, vc.a, vc.b, lo, hi, b);
     } else {
-      force_rows_scalar(lo, hi, nullptr, nullptr, b, walls, vc, wf_[2 * t], wf_[2 * t + 1], torq);
+      force_rows_scalar(lo, hi, b, walls, vc, wf_[2 * t], wf_[2 * t + 1], torq);
     }
 #pragma omp barrier
 #pragma omp for schedule(static)
@@ -336,6 +341,9 @@ void SphFluid<Kernel>::init_fast_kernel() {
   }
   kc_.h = h;
   kc_.inv_h = 1.0 / h;
+  // SPHLUB_FLUID_SIMD=0: the scalar loops (the reference the SIMD passes are tested against)
+  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
+  if (env != nullptr && std::string(env) == "0") fast_ = false;
   if (!fast_) return;
   for (double q : {0.0, 0.4, 1.3, 2.7}) {
     const double r = std::min(q, 0.99 * Kernel::kSupportInH) * h;

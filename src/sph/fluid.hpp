@@ -29,9 +29,10 @@
 // rows are grouped after a list build, and whenever a particle's kind changed, by the kind of
 // pair (FluidNeighbors::group_rows): fluid-fluid, fluid-wall, fluid-sphere, rigid pairs that
 // interact, and pairs that never do (wall-wall, within one sphere). The force pass takes the
-// first three groups in SIMD (fluid_pairs.hpp: the plain pair force, and the wall and sphere
-// no-slip written out lane by lane), the fourth in the scalar loop that knows every kind of
-// pair, and skips the last. The density pass takes whole rows in any case.
+// first four groups in their SIMD passes (fluid_pairs.hpp: the plain pair force, the wall and
+// sphere no-slip written out lane by lane, the rigid pairs with their wall force and torques)
+// and skips the last. The scalar loop (other kernels) knows every kind of pair. The density pass
+// takes whole rows in any case.
 //
 // The member functions are compiled once, in sph/fluid.cpp, for the two kernels (QuinticSpline,
 // WendlandC2), so OpenMP stays private to the library.
@@ -208,13 +209,13 @@ class SphFluid {
   // Scalar density pass (kernels without a SIMD form), same contract as fluid_pairs.
   void density_rows_scalar(int lo, int hi, double* b) const;
 
-  // Scalar force pass: every kind of pair (fluid-wall pairs with the mirrored pressure and
-  // density and the extrapolated velocity, fluid-sphere pairs with the sphere no-slip, rigid
-  // pairs; wall-wall pairs and pairs within a sphere skipped): other kernels, and the rigid
-  // pairs' group. Row q over [begin[q], end[q]), or whole with begin = end = nullptr.
-  void force_rows_scalar(int lo, int hi, const std::int64_t* begin, const std::int64_t* end,
-                         double* b, bool walls, const sph_terms::ViscousCoefficients& vc, Vec3& wf0,
-                         Vec3& wf1, Vec3* torq) const;
+  // Scalar force pass over whole rows, for kernels without a SIMD form: every kind of pair
+  // (fluid-wall pairs with the mirrored pressure and density and the extrapolated velocity,
+  // fluid-sphere pairs with the sphere no-slip, rigid pairs; wall-wall pairs and pairs within a
+  // sphere skipped).
+  void force_rows_scalar(int lo, int hi, double* b, bool walls,
+                         const sph_terms::ViscousCoefficients& vc, Vec3& wf0, Vec3& wf1,
+                         Vec3* torq) const;
   // The kind of pair (s, t) of slots, by type_ (kFluidFluid ... kNoPair).
   int pair_group(std::int32_t s, std::int32_t t) const;
 };

@@ -24,6 +24,10 @@
 #define SPHLUB_FLUID_X86 0
 #endif
 
+// The chunk bodies are lambdas: inlined into their row loops (GCC and clang would otherwise
+// call the larger ones, the sphere pass's, out of line, with its live vectors spilled).
+#define SPHLUB_INLINE __attribute__((always_inline))
+
 namespace sphlub::fluid_pairs {
 
 #if SPHLUB_FLUID_X86
@@ -185,6 +189,16 @@ void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
   }
 }
 
+void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                const std::int32_t* kind, const double* offset, int s_begin, int s_end,
+                double* buf4, double wall[6], double* torque) {
+  if (kUseAvx2) {
+    avx2::rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque);
+  } else {
+    sse2::rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque);
+  }
+}
+
 int simd_lanes() {
   return kUseAvx2 ? 4 : 2;
 }
@@ -239,6 +253,11 @@ void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                  const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
                  double* torque) {
   generic::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
+}
+void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                const std::int32_t* kind, const double* offset, int s_begin, int s_end,
+                double* buf4, double wall[6], double* torque) {
+  generic::rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque);
 }
 int simd_lanes() {
   return 1;

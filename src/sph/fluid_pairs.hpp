@@ -83,6 +83,15 @@ void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                  const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
                  double* torque);
 
+// Pairs of two rigid particles that interact (boundary particles of different spheres, or of a
+// sphere and a wall; the rows' parts taken hold only such pairs): the plain pair force of
+// force_rows with each particle's own P and d (MCF's pp_interact_cc / cw), f on s and -f on t as
+// there; a wall particle's side takes its particle's force (wall[3 side + k]), a sphere the
+// torque o x (its particle's force) about its centre, o = offset of the particle (SphereBc).
+void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
+                const std::int32_t* kind, const double* offset, int s_begin, int s_end,
+                double* buf4, double wall[6], double* torque);
+
 // SIMD width in use (2 or 4; 1 without x86 SIMD). SPHLUB_FLUID_SIMD=2 in the environment
 // forces the SSE2 path (read once).
 int simd_lanes();

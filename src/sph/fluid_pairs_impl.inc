@@ -125,7 +125,7 @@ void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_en
     const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]);
     vd sum = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z;
@@ -174,7 +174,7 @@ void force_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b, int
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     vd sx = {}, sy = {}, sz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
@@ -207,7 +207,7 @@ void wall_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     const bool fluid_row = kind[s] < 0;
     vd sx = {}, sy = {}, sz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
@@ -261,6 +261,8 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                    const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end,
                    double* buf4, double* torque) {
   const vd zero = {}, one = bcast(1.0), fl = bcast(bc.floor), bm1 = bcast(bc.beta_max - 1.0);
+  const double* zsh[kW];  // no shift: the offsets and spheres are gathered as they stand
+  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
     const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
@@ -268,32 +270,35 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     const bool fluid_row = kind[s] < 0;
     const int ks = fluid_row ? 0 : kind[s] - 2;
+    // a boundary particle's row: its offset and sphere, the same in every lane
+    const double* so = bc.offset + 4 * static_cast<std::ptrdiff_t>(fluid_row ? 0 : s);
+    const double* sb = bc.body + 8 * static_cast<std::ptrdiff_t>(ks);
+    const vd sox = bcast(so[0]), soy = bcast(so[1]), soz = bcast(so[2]);
+    const vd svx = bcast(sb[0]), svy = bcast(sb[1]), svz = bcast(sb[2]), sa = bcast(sb[3]);
+    const vd swx = bcast(sb[4]), swy = bcast(sb[5]), swz = bcast(sb[6]);
     vd sx = {}, sy = {}, sz = {}, tx = {}, ty = {}, tz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) {
+    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
       gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
       const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
-      // per lane: the boundary particle's offset and its sphere (V, a, W)
+      // per lane: the boundary particle's offset and its sphere (V, a, W); one sphere in its row
       int kl[kW];
-      vd ox = {}, oy = {}, oz = {}, bvx = {}, bvy = {}, bvz = {}, ba = {}, bwx = {}, bwy = {},
-         bwz = {};
-      for (int l = 0; l < kW; ++l) {
-        const int cs = fluid_row ? c.slot[l] : s;
-        kl[l] = fluid_row ? (cs != R.dummy ? kind[cs] - 2 : 0) : ks;
-        const double* o = bc.offset + 4 * static_cast<std::ptrdiff_t>(cs);
-        const double* bd = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l]);
-        ox[l] = o[0];
-        oy[l] = o[1];
-        oz[l] = o[2];
-        bvx[l] = bd[0];
-        bvy[l] = bd[1];
-        bvz[l] = bd[2];
-        ba[l] = bd[3];
-        bwx[l] = bd[4];
-        bwy[l] = bd[5];
-        bwz[l] = bd[6];
+      vd ox = sox, oy = soy, oz = soz, bvx = svx, bvy = svy, bvz = svz, ba = sa, bwx = swx,
+         bwy = swy, bwz = swz;
+      if (fluid_row) {
+        const double* op[kW];
+        const double* bp[kW];
+        for (int l = 0; l < kW; ++l) {
+          const int cs = c.slot[l];
+          kl[l] = cs != R.dummy ? kind[cs] - 2 : 0;
+          op[l] = bc.offset + 4 * static_cast<std::ptrdiff_t>(cs);
+          bp[l] = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l]);
+        }
+        vd unused;
+        gather_xyz(op, zsh, ox, oy, oz);
+        gather_all(bp, zsh, bvx, bvy, bvz, ba, bwx, bwy, bwz, unused);
       }
       const vd sg = fluid_row ? one : -one;  // r_fc = sg (y_s - y_t)
       const vd rx = sg * g.dx, ry = sg * g.dy, rz = sg * g.dz;
@@ -375,6 +380,89 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
   }
 }
 
+// Pairs of two rigid particles that interact (boundary particles of two spheres, or of a sphere
+// and a wall): the plain pair force of each particle's own pressure and density, and its
+// share to the walls and the spheres' torques (fluid_pairs.hpp, rigid_rows).
+template <KernelKind K>
+void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                  const std::int32_t* kind, const double* offset, int s_begin, int s_end,
+                  double* buf4, double wall[6], double* torque) {
+  const vd zero = {};
+  const double* zsh[kW];
+  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
+  vd wx[2] = {{}, {}}, wy[2] = {{}, {}}, wz[2] = {{}, {}};
+  for (int s = s_begin; s < s_end; ++s) {
+    if (row_begin(R, s) == row_end(R, s)) continue;
+    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
+    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
+    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const int ks = kind[s];
+    const double* so = offset + 4 * static_cast<std::ptrdiff_t>(s);
+    const vd sox = bcast(so[0]), soy = bcast(so[1]), soz = bcast(so[2]);
+    vd sx = {}, sy = {}, sz = {};
+    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
+      Chunk c;
+      decode(codes, R, c);
+      vd X, Y, Z, P, VX, VY, VZ, ID;
+      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
+      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      const Force f = pair_force(pdi + P, g.F, g.F * idi * ID, g.dx, g.dy, g.dz, g.rinv, vxi - VX,
+                                 vyi - VY, vzi - VZ, a, b);
+      sx += f.x;
+      sy += f.y;
+      sz += f.z;
+      scatter(c, buf4, f.x, f.y, f.z);
+      // the neighbours' kinds: a wall particle's side takes -f, a sphere's torque -o_t x f
+      int kt[kW];
+      const double* op[kW];
+      vd side0 = {}, side1 = {};
+      bool any_sphere = false;
+      for (int l = 0; l < kW; ++l) {
+        kt[l] = c.slot[l] != R.dummy ? kind[c.slot[l]] : -1;
+        side0[l] = kt[l] == 0;
+        side1[l] = kt[l] == 1;
+        any_sphere = any_sphere || kt[l] >= 2;
+        op[l] = offset + 4 * static_cast<std::ptrdiff_t>(c.slot[l]);
+      }
+      const auto m0 = side0 > zero, m1 = side1 > zero;
+      wx[0] -= m0 ? f.x : zero;
+      wy[0] -= m0 ? f.y : zero;
+      wz[0] -= m0 ? f.z : zero;
+      wx[1] -= m1 ? f.x : zero;
+      wy[1] -= m1 ? f.y : zero;
+      wz[1] -= m1 ? f.z : zero;
+      if (any_sphere) {
+        vd ox, oy, oz;
+        gather_xyz(op, zsh, ox, oy, oz);
+        const vd qx = oy * f.z - oz * f.y, qy = oz * f.x - ox * f.z, qz = ox * f.y - oy * f.x;
+        for (int l = 0; l < kW; ++l) {
+          if (kt[l] < 2) continue;
+          double* tk = torque + 3 * static_cast<std::ptrdiff_t>(kt[l] - 2);
+          tk[0] -= qx[l];
+          tk[1] -= qy[l];
+          tk[2] -= qz[l];
+        }
+      }
+    });
+    add_row(buf4, s, sx, sy, sz);
+    if (ks < 2) {  // a wall particle's row: its side takes the row's sum
+      wall[3 * ks] += hsum(sx);
+      wall[3 * ks + 1] += hsum(sy);
+      wall[3 * ks + 2] += hsum(sz);
+    } else {  // a sphere's: the torque of the row's sum about its centre, o_s x f
+      double* tk = torque + 3 * static_cast<std::ptrdiff_t>(ks - 2);
+      tk[0] += hsum(soy * sz - soz * sy);
+      tk[1] += hsum(soz * sx - sox * sz);
+      tk[2] += hsum(sox * sy - soy * sx);
+    }
+  }
+  for (int side = 0; side < 2; ++side) {
+    wall[3 * side] += hsum(wx[side]);
+    wall[3 * side + 1] += hsum(wy[side]);
+    wall[3 * side + 2] += hsum(wz[side]);
+  }
+}
+
 void density_rows_impl(const Rows& R, const KernelCoeffs& kc, int s0, int s1, double* buf) {
   if (kc.kind == KernelKind::kQuintic) {
     density_rows_t<KernelKind::kQuintic>(R, kc, s0, s1, buf);
@@ -409,5 +497,15 @@ void sphere_rows_impl(const Rows& R, const KernelCoeffs& kc, double a, double b,
     sphere_rows_t<KernelKind::kQuintic>(R, kc, a, b, kind, bc, s0, s1, buf4, torque);
   } else {
     sphere_rows_t<KernelKind::kWendlandC2>(R, kc, a, b, kind, bc, s0, s1, buf4, torque);
+  }
+}
+
+void rigid_rows_impl(const Rows& R, const KernelCoeffs& kc, double a, double b,
+                     const std::int32_t* kind, const double* offset, int s0, int s1, double* buf4,
+                     double wall[6], double* torque) {
+  if (kc.kind == KernelKind::kQuintic) {
+    rigid_rows_t<KernelKind::kQuintic>(R, kc, a, b, kind, offset, s0, s1, buf4, wall, torque);
+  } else {
+    rigid_rows_t<KernelKind::kWendlandC2>(R, kc, a, b, kind, offset, s0, s1, buf4, wall, torque);
   }
 }

@@ -1,8 +1,8 @@
-// SphFluid's scalar pair loops (sph/fluid.hpp): the density pass for kernels without a SIMD form,
-// and the force pass of every pair that involves a rigid particle, where the boundary conditions
-// act, composed from the evaluators of sph/boundary_terms.hpp: wall no-slip, sphere no-slip
-// with its torque, and rigid-rigid pairs. Instantiated here for the
-// two built-in kernels; the rest of the class is in sph/fluid.cpp.
+// SphFluid's scalar pair loops (sph/fluid.hpp), for kernels without a SIMD form: the density
+// pass, and the force pass of every kind of pair, composed from the evaluators of
+// sph/boundary_terms.hpp: fluid pairs, wall no-slip, sphere no-slip with its torque, and
+// rigid-rigid pairs (the reference the SIMD passes of fluid_pairs are tested to agree with).
+// Instantiated here for the two built-in kernels; the rest of the class is in sph/fluid.cpp.
 #include "sph/fluid.hpp"
 
 namespace sphlub {
@@ -33,8 +33,7 @@ void SphFluid<Kernel>::density_rows_scalar(int lo, int hi, double* b) const {
 }
 
 template <class Kernel>
-void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* begin,
-                                         const std::int64_t* end, double* b, bool walls,
+void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, double* b, bool walls,
                                          const sph_terms::ViscousCoefficients& vc, Vec3& wf0,
                                          Vec3& wf1, Vec3* torq) const {
   const double rc2 = k_.support() * k_.support();
@@ -43,8 +42,7 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, const std::int64_t* beg
   const double* sh = nb_.shifts();
   Vec3* wf[2] = {&wf0, &wf1};
   for (int q = lo; q < hi; ++q) {
-    const std::int64_t k0 = begin != nullptr ? begin[q] : off[q];
-    const std::int64_t k1 = end != nullptr ? end[q] : off[q + 1];
+    const std::int64_t k0 = off[q], k1 = off[q + 1];
     if (k0 == k1) continue;
     const Packed& P = pk_[q];
     const int tq = walls ? type_[q] : -1;
@@ -156,12 +154,10 @@ int SphFluid<Kernel>::pair_group(std::int32_t s, std::int32_t t) const {
   return kRigidRigid;
 }
 
-template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, const std::int64_t*,
-                                                         const std::int64_t*, double*, bool,
+template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, double*, bool,
                                                          const sph_terms::ViscousCoefficients&,
                                                          Vec3&, Vec3&, Vec3*) const;
-template void SphFluid<WendlandC2>::force_rows_scalar(int, int, const std::int64_t*,
-                                                      const std::int64_t*, double*, bool,
+template void SphFluid<WendlandC2>::force_rows_scalar(int, int, double*, bool,
                                                       const sph_terms::ViscousCoefficients&, Vec3&,
                                                       Vec3&, Vec3*) const;
 template int SphFluid<QuinticSpline>::pair_group(std::int32_t, std::int32_t) const;
