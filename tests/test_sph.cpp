@@ -279,6 +279,86 @@ TEST(Sph, FluidNeighborsMatchBruteForcePairs) {
   check(c.box, c.s.x, 4 * dx, 0.3 * dx);
 }
 
+// The list kept between builds: under a uniform translation beyond skin/2 and under a growing
+// plane shear (x displaced by gamma z, plus noise) between walls, and in a periodic cube whose z
+// slabs wrap, when update() kept the list (checked every few steps) every pair now closer than
+// r_c is in it, with its separation right; the shear eventually rebuilds; a translation by a
+// quarter box rebuilds.
+TEST(Sph, FluidNeighborsKeptListStaysComplete) {
+  const double dx = 0.25, rc = 4 * dx, skin = 0.3 * dx;
+  auto complete = [&](const Box& box, const std::vector<Vec3>& x, const FluidNeighbors& nb,
+                      const std::vector<double>& y) {
+    std::set<std::pair<int, int>> got;
+    const auto& order = nb.order();
+    double dev = 0.0;
+    for (std::size_t s = 0; s < nb.size(); ++s)
+      for (std::int64_t k = nb.offsets()[s]; k < nb.offsets()[s + 1]; ++k) {
+        const std::uint32_t e = nb.entries()[k];
+        const int t = FluidNeighbors::slot(e);
+        const double* sh = nb.shifts() + 4 * FluidNeighbors::code(e);
+        const Vec3 r(y[4 * s] - y[4 * t] + sh[0], y[4 * s + 1] - y[4 * t + 1] + sh[1],
+                     y[4 * s + 2] - y[4 * t + 2] + sh[2]);
+        const int i = order[s], j = order[t];
+        if (r.norm() < rc) dev = std::max(dev, (r - box.min_image(x[i] - x[j])).norm());
+        got.insert({std::min(i, j), std::max(i, j)});
+      }
+    long missing = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = i + 1; j < x.size(); ++j)
+        if (box.min_image(x[i] - x[j]).norm() < rc &&
+            got.count({static_cast<int>(i), static_cast<int>(j)}) == 0)
+          ++missing;
+    EXPECT_EQ(missing, 0);
+    EXPECT_LT(dev, 1e-12);
+  };
+  auto sweep = [&](const Box& box, const std::vector<Vec3>& x0, bool shear) {
+    FluidNeighbors nb(rc, skin);
+    std::vector<double> y(4 * x0.size());
+    nb.update(box, x0, y.data(), 4, true);
+    std::mt19937_64 rng(27);
+    std::uniform_real_distribution<double> u(-0.01 * dx, 0.01 * dx);
+    std::vector<Vec3> x = x0;
+    int kept = 0, kept_beyond_half_skin = 0;
+    for (int step = 1; step <= 60; ++step) {
+      const double gamma = shear ? 0.002 * step : 0.0;
+      const Vec3 shift(0.02 * step * dx, -0.01 * step * dx, shear ? 0.0 : 0.005 * step * dx);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        x[i] = box.wrap(x0[i] + shift + Vec3(gamma * x0[i][2] + u(rng), u(rng), u(rng)));
+      const std::size_t builds = nb.builds();
+      nb.update(box, x, y.data(), 4);
+      if (nb.builds() == builds) {
+        ++kept;
+        if (shift.norm() > 0.5 * skin) ++kept_beyond_half_skin;
+      }
+      if (step % 4 == 0 || nb.builds() > builds) complete(box, x, nb, y);
+      if (nb.builds() > builds) break;
+    }
+    EXPECT_GT(kept_beyond_half_skin, 0);  // the slab test kept a list the classic one drops
+    return nb.builds();
+  };
+  Channel c = channel(16, dx, 0.2, 28);      // bounded z: slabs clamped
+  EXPECT_GT(sweep(c.box, c.s.x, true), 1u);  // the shear rebuilds in the end
+  sweep(c.box, c.s.x, false);
+  const Lattice cube = lattice(12, dx, 0.3, 29);  // periodic z: slabs wrap
+  sweep(cube.box, cube.x, false);
+  // a quarter of the periodic length rebuilds, whatever the slabs say
+  FluidNeighbors nb(rc, skin);
+  std::vector<double> y(4 * cube.x.size());
+  nb.update(cube.box, cube.x, y.data(), 4, true);
+  std::vector<Vec3> x = cube.x;
+  for (int step = 1; step <= 40; ++step) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] = cube.box.wrap(cube.x[i] + Vec3(0.01 * step * cube.box.length[0], 0.0, 0.0));
+    nb.update(cube.box, x, y.data(), 4);
+    if (step % 6 == 0) complete(cube.box, x, nb, y);
+    if (nb.builds() > 1) {
+      EXPECT_GE(step, 25);
+      break;
+    }
+  }
+  EXPECT_EQ(nb.builds(), 2u);
+}
+
 // group_rows: each row lists its entries group by group (here: fluid-fluid, fluid-wall, wall-wall
 // pairs), each group in the build's order, with the groups' ends per row; no pair is lost.
 TEST(Sph, FluidNeighborsGroupRows) {
