@@ -173,7 +173,7 @@ BENCHMARK_CAPTURE(BM_SphSuspension, phi04_L8, std::string("sph_phi0.4_L8"))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_SphSuspension, phi04_L16, std::string("sph_phi0.4_L16"))
-    ->Iterations(3)
+    ->Iterations(40)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK_MAIN();

@@ -50,7 +50,7 @@ template <class Kernel>
 void SphFluid<Kernel>::restore_neighbors(const std::vector<Vec3>& build_positions) {
   prepare(build_positions.size());
   nb_.update(box_, build_positions, pk_[0].y, 8, true);
-  grouped_ = false;
+  grouped_ = live_ready_ = false;
 }
 
 template <class Kernel>
@@ -70,7 +70,7 @@ bool SphFluid<Kernel>::densities(FluidState& s) {
   using clock = std::chrono::steady_clock;
   const clock::time_point t0 = clock::now();
   prepare(n);
-  if (nb_.update(box_, s.x, pk_[0].y, 8)) grouped_ = false;
+  if (nb_.update(box_, s.x, pk_[0].y, 8)) grouped_ = live_ready_ = false;
   const std::vector<std::int32_t>& order = nb_.order();
   const int ni = static_cast<int>(n);
 
@@ -341,6 +341,7 @@ void SphFluid<Kernel>::init_fast_kernel() {
   }
   kc_.h = h;
   kc_.inv_h = 1.0 / h;
+  kc_.support = k_.support();
   // SPHLUB_FLUID_SIMD=0: the scalar loops (the reference the SIMD passes are tested against)
   const char* env = std::getenv("SPHLUB_FLUID_SIMD");
   if (env != nullptr && std::string(env) == "0") fast_ = false;
@@ -379,13 +380,27 @@ void SphFluid<Kernel>::prepare(std::size_t n) {
 }
 
 template <class Kernel>
-fluid_pairs::Rows SphFluid<Kernel>::pair_rows() const {
+fluid_pairs::Rows SphFluid<Kernel>::pair_rows() {
   fluid_pairs::Rows r;
   r.offsets = nb_.offsets().data();
   r.entries = nb_.entries().data();
   r.shifts = nb_.shifts();
   r.pk = pk_[0].y;
   r.dummy = static_cast<std::int32_t>(nb_.size());
+  if (fast_) {
+    if (!live_ready_) {  // ceil(row length / lanes) masks per row
+      const std::vector<std::int64_t>& off = nb_.offsets();
+      const std::int64_t lanes = fluid_pairs::simd_lanes();
+      live_chunk_.assign(nb_.size() + 1, 0);
+      for (std::size_t q = 0; q < nb_.size(); ++q)
+        live_chunk_[q + 1] =
+            live_chunk_[q] + static_cast<std::uint32_t>((off[q + 1] - off[q] + lanes - 1) / lanes);
+      live_.assign(live_chunk_.back(), 0);
+      live_ready_ = true;
+    }
+    r.live_chunk = live_chunk_.data();
+    r.live = live_.data();
+  }
   return r;
 }
 

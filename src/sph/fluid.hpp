@@ -187,6 +187,9 @@ class SphFluid {
   std::vector<double> body_pk_;             // per sphere: V, a, W, 0 (fluid_pairs::SphereBc)
   std::vector<double> body_off_;            // per slot (and the dummy): x_c - X, 0
   std::vector<double> tq_simd_;             // per thread and sphere: the SIMD pass's torque
+  std::vector<std::uint32_t> live_chunk_;   // per row: its first live mask (fluid_pairs::Rows)
+  std::vector<std::uint8_t> live_;          // the rows' live masks, written by the density pass
+  bool live_ready_ = false;                 // live_chunk_ matches the list
   FluidPassTimes times_;
   const std::vector<FluidBody>* bodies_ = nullptr;  // the state's spheres during a force pass
   std::vector<Vec3> tq_;                            // per thread and sphere: torque
@@ -201,7 +204,7 @@ class SphFluid {
 
   void prepare(std::size_t n);
 
-  fluid_pairs::Rows pair_rows() const;
+  fluid_pairs::Rows pair_rows();
 
   // Rows [lo, hi) of thread t of nt: contiguous, split at equal shares of the pair count.
   std::pair<int, int> row_range(int t, int nt) const;

@@ -42,6 +42,9 @@ inline vd bcast(double x) {
 inline vd vsqrt(vd v) {
   return _mm_sqrt_pd(v);
 }
+inline unsigned lane_bits(vm m) {
+  return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(m)));
+}
 inline void gather_xyz(const double* const p[2], const double* const sh[2], vd& X, vd& Y, vd& Z) {
   const __m128d a0 = _mm_sub_pd(_mm_loadu_pd(p[0]), _mm_loadu_pd(sh[0]));
   const __m128d a1 = _mm_sub_pd(_mm_loadu_pd(p[1]), _mm_loadu_pd(sh[1]));
@@ -97,6 +100,9 @@ inline vd bcast(double x) {
 }
 inline vd vsqrt(vd v) {
   return _mm256_sqrt_pd(v);
+}
+inline unsigned lane_bits(vm m) {
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(m)));
 }
 // 4 x 4 transpose: rows r_l -> columns.
 inline void transpose4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, vd& c0, vd& c1, vd& c2,
@@ -214,6 +220,9 @@ inline vd bcast(double x) {
 }
 inline vd vsqrt(vd v) {
   return vd{std::sqrt(v[0])};
+}
+inline unsigned lane_bits(vm m) {
+  return m[0] != 0 ? 1u : 0u;
 }
 inline void gather_xyz(const double* const p[1], const double* const sh[1], vd& X, vd& Y, vd& Z) {
   X = vd{p[0][0] - sh[0][0]};

@@ -30,6 +30,7 @@ struct KernelCoeffs {
   double h = 1.0, inv_h = 1.0;
   double c = 0.0;   // the kernel's normalisation (quintic 1/(120 pi h^3), Wendland 21/(16 pi h^3))
   double f0 = 0.0;  // F(0) (quintic: used below q = 1e-8, as QuinticSpline::f)
+  double support = 0.0;  // r_c: W and F vanish from here on
 };
 
 struct Rows {
@@ -42,6 +43,13 @@ struct Rows {
   // FluidNeighbors::group_rows); nullptr: from offsets[s], up to offsets[s + 1].
   const std::int64_t* begins = nullptr;
   const std::int64_t* ends = nullptr;
+  // Optional live masks: the density pass writes, for chunk j of row s (its entries kW j ... kW j
+  // + kW - 1, counted from offsets[s]), the byte live[live_chunk[s] + j] with bit l set for
+  // the entries closer than the support; the force passes then take only those (the pairs of
+  // the skin exert nothing). live_chunk[s + 1] - live_chunk[s] = ceil(row length / kW), kW =
+  // simd_lanes(). nullptr: every entry, and no masks written.
+  const std::uint32_t* live_chunk = nullptr;
+  std::uint8_t* live = nullptr;
 };
 
 void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_end, double* buf);

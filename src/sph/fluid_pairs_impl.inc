@@ -1,6 +1,7 @@
 // Body of the SIMD pair passes (fluid_pairs.hpp), included by fluid_pairs.cpp once per
 // instruction set inside its own namespace, after it defined: kW (lanes), vd (kW doubles), vm
-// (the comparison mask type), bcast, vsqrt, gather_xyz, gather_all, scatter_sub.
+// (the comparison mask type), bcast, vsqrt, gather_xyz, gather_all, scatter_sub, lane_bits
+// (bit l set for the lanes l of a comparison mask that are true).
 // Not a header: no include guard on purpose.
 
 inline vd vmax0(vd v) {
@@ -94,6 +95,41 @@ inline void for_chunks(const Rows& R, int s, Fn&& fn) {
   }
 }
 
+// As for_chunks, over the live entries only (Rows::live: the pairs within the support at the
+// density pass), in row order, kW at a time, the last chunk padded; all entries without them.
+template <class Fn>
+inline void for_live_chunks(const Rows& R, int s, Fn&& fn) {
+  if (R.live == nullptr) {
+    for_chunks(R, s, fn);
+    return;
+  }
+  const std::int64_t o = R.offsets[s];
+  const std::int64_t b = row_begin(R, s) - o, e = row_end(R, s) - o;
+  if (b == e) return;
+  const std::uint8_t* mask = R.live + R.live_chunk[s];
+  const std::uint32_t* ent = R.entries + o;
+  std::uint32_t codes[kW];
+  int m = 0;
+  const std::int64_t j0 = b / kW, j1 = (e + kW - 1) / kW;
+  for (std::int64_t j = j0; j < j1; ++j) {
+    unsigned bits = mask[j];
+    if (j == j0) bits &= ~0u << (b - j * kW);
+    if (j == j1 - 1 && e - j * kW < kW) bits &= (1u << (e - j * kW)) - 1;
+    while (bits != 0) {
+      codes[m++] = ent[j * kW + __builtin_ctz(bits)];
+      bits &= bits - 1;
+      if (m == kW) {
+        fn(static_cast<const std::uint32_t*>(codes));
+        m = 0;
+      }
+    }
+  }
+  if (m > 0) {
+    std::uint32_t tail[kW];
+    fn(static_cast<const std::uint32_t*>(pad_tail(codes, m, R, tail)));
+  }
+}
+
 // The pair geometry of a chunk: r = y_s - y_t (with the image), r2, 1/r, r and F(r), F = 0 for
 // coincident particles (r2 = 0: they exert nothing, as the scalar loops).
 struct PairGeometry {
@@ -125,6 +161,8 @@ void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_en
     const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]);
     vd sum = {};
+    // the live mask of each chunk of the row (lane l: entry kW j + l of the row)
+    std::uint8_t* mask = R.live != nullptr ? R.live + R.live_chunk[s] : nullptr;
     for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
@@ -135,6 +173,7 @@ void density_rows_t(const Rows& R, const KernelCoeffs& kc, int s_begin, int s_en
       const vd w = kernel_w<K>(r, kc);
       sum += w;
       for (int l = 0; l < kW; ++l) buf[c.slot[l]] += w[l];
+      if (mask != nullptr) *mask++ = static_cast<std::uint8_t>(lane_bits(r < bcast(kc.support)));
     });
     buf[s] += hsum(sum);
   }
@@ -174,7 +213,7 @@ void force_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b, int
     const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     vd sx = {}, sy = {}, sz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
+    for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
@@ -207,7 +246,7 @@ void wall_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
     const bool fluid_row = kind[s] < 0;
     vd sx = {}, sy = {}, sz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
+    for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
@@ -277,7 +316,7 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const vd svx = bcast(sb[0]), svy = bcast(sb[1]), svz = bcast(sb[2]), sa = bcast(sb[3]);
     const vd swx = bcast(sb[4]), swy = bcast(sb[5]), swz = bcast(sb[6]);
     vd sx = {}, sy = {}, sz = {}, tx = {}, ty = {}, tz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
+    for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
@@ -400,7 +439,7 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const double* so = offset + 4 * static_cast<std::ptrdiff_t>(s);
     const vd sox = bcast(so[0]), soy = bcast(so[1]), soz = bcast(so[2]);
     vd sx = {}, sy = {}, sz = {};
-    for_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
+    for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
       Chunk c;
       decode(codes, R, c);
       vd X, Y, Z, P, VX, VY, VZ, ID;
