@@ -373,7 +373,13 @@ TEST(Sph, FluidNeighborsGroupRows) {
   for (std::size_t q = 0; q < n; ++q) wall[q] = c.s.wall[nb.order()[q]] >= 0;
   auto group = [&](std::int32_t s, std::int32_t t) { return wall[s] + wall[t]; };
   std::vector<std::int64_t> ends;
-  nb.group_rows(3, group, ends);
+  nb.group_rows(
+      3,
+      [&](std::int32_t s, const std::uint32_t* e, std::int64_t m, std::uint8_t* g) {
+        for (std::int64_t k = 0; k < m; ++k)
+          g[k] = static_cast<std::uint8_t>(group(s, FluidNeighbors::slot(e[k])));
+      },
+      ends);
   ASSERT_EQ(ends.size(), 3 * n);
   const auto& off = nb.offsets();
   long count[3] = {0, 0, 0}, reordered = 0;

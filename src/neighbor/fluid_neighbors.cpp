@@ -357,28 +357,35 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
   ++builds_;
 }
 
-void FluidNeighbors::group_rows(int n_groups,
-                                const std::function<int(std::int32_t, std::int32_t)>& group,
+void FluidNeighbors::group_rows(int n_groups, const RowGrouper& group,
                                 std::vector<std::int64_t>& ends) {
   const std::int64_t n = static_cast<std::int64_t>(order_.size());
-  ends.resize(static_cast<std::size_t>(n_groups) * order_.size());
+  const std::size_t ng = static_cast<std::size_t>(n_groups);
+  ends.resize(ng * order_.size());
 #pragma omp parallel
   {
-    std::vector<std::vector<std::uint32_t>> parts(static_cast<std::size_t>(n_groups));
+    std::vector<std::uint8_t> g;
+    std::vector<std::uint32_t> row;
+    std::vector<std::int64_t> at(ng);
 #pragma omp for schedule(static)
     for (std::int64_t s = 0; s < n; ++s) {
-      for (auto& p : parts) p.clear();
-      const std::int64_t b = offsets_[s], e = offsets_[s + 1];
-      for (std::int64_t k = b; k < e; ++k)
-        parts[static_cast<std::size_t>(group(static_cast<std::int32_t>(s), slot(entries_[k])))]
-            .push_back(entries_[k]);
-      std::int64_t w = b;
-      for (int g = 0; g < n_groups; ++g) {
-        const auto& p = parts[static_cast<std::size_t>(g)];
-        std::copy(p.begin(), p.end(), entries_.begin() + w);
-        w += static_cast<std::int64_t>(p.size());
-        ends[static_cast<std::size_t>(g) * order_.size() + static_cast<std::size_t>(s)] = w;
+      const std::int64_t b = offsets_[s], m = offsets_[s + 1] - b;
+      std::uint32_t* e = entries_.data() + b;
+      g.resize(static_cast<std::size_t>(m));
+      row.assign(e, e + m);
+      group(static_cast<std::int32_t>(s), row.data(), m, g.data());
+      // counting sort by group, stable
+      std::fill(at.begin(), at.end(), 0);
+      for (std::int64_t k = 0; k < m; ++k) ++at[g[static_cast<std::size_t>(k)]];
+      std::int64_t sum = 0;
+      for (std::size_t u = 0; u < ng; ++u) {
+        const std::int64_t c = at[u];
+        at[u] = sum;
+        sum += c;
+        ends[u * order_.size() + static_cast<std::size_t>(s)] = b + sum;
       }
+      for (std::int64_t k = 0; k < m; ++k)
+        e[at[g[static_cast<std::size_t>(k)]]++] = row[static_cast<std::size_t>(k)];
     }
   }
 }

@@ -75,18 +75,25 @@ class FluidNeighbors {
   const double* shifts() const { return shift_.data(); }
 
   // Stable grouping of the rows: each row s is reordered so that its entries come in group order,
-  // group g = group(s, t) in [0, n_groups) of the entry's slot t, each group in its previous
-  // order; ends (resized to n_groups * size()) gets the end of group g of row s at
-  // ends[g * size() + s] (group g starts where g - 1 ends, group 0 at offsets()[s]). Pairs and
-  // images are unchanged; the result does not depend on the thread count. Lasts until the next
-  // rebuild. `group` is called concurrently (OpenMP) and must be pure.
-  void group_rows(int n_groups, const std::function<int(std::int32_t, std::int32_t)>& group,
-                  std::vector<std::int64_t>& ends);
+  // each group in its previous order. group(s, e, m, g) writes g[k] in [0, n_groups), the group
+  // of entry e[k] of row s (m entries). ends (resized to n_groups * size()) gets the end of
+  // group u of row s at ends[u * size() + s] (group u starts where u - 1 ends, group 0 at
+  // offsets()[s]). Pairs and images are unchanged; the result does not depend on the thread
+  // count. Lasts until the next rebuild. `group` is called concurrently (OpenMP), row by row.
+  using RowGrouper =
+      std::function<void(std::int32_t s, const std::uint32_t* e, std::int64_t m, std::uint8_t* g)>;
+  void group_rows(int n_groups, const RowGrouper& group, std::vector<std::int64_t>& ends);
 
   // The wrapped positions of the last build in the caller's numbering (empty before the first
   // build). update(box, build_positions(), y, stride, true) rebuilds exactly this list (same
   // slots, rows and images), which is how a restarted run gets back the list it had.
   std::vector<Vec3> build_positions() const;
+  // The wrapped position of slot s at the last build (r_st at the build = build_position(s) -
+  // build_position(t) + shift(code)).
+  Vec3 build_position(std::size_t s) const {
+    const std::size_t n = order_.size();
+    return Vec3(ref_[s], ref_[n + s], ref_[2 * n + s]);
+  }
 
   double cutoff() const { return cutoff_; }
   double skin() const { return skin_; }

@@ -46,11 +46,14 @@ bool Run::drive(std::ostream* progress, RunObserver* observer) {
       last_print = now;
       const double el = std::max(std::chrono::duration<double>(now - t0).count(), 1e-9);
       const double rate = static_cast<double>(k - k_start) / el;
+      const double eta = static_cast<double>(steps - k) / rate;
+      const std::string eta_text = eta < 120.0    ? fmt::format("{:.0f} s", eta)
+                                   : eta < 7200.0 ? fmt::format("{:.0f} min", eta / 60.0)
+                                                  : fmt::format("{:.1f} h", eta / 3600.0);
       const std::string line = fmt::format(
-          "  step {:>8}/{} ({:.0f} %)  {}  {:.0f} steps/s ({:.3g} {}-steps/s)  ETA {:.0f} s", k,
-          steps, 100.0 * static_cast<double>(k) / static_cast<double>(steps), progress_status(),
-          rate, rate * progress_particles(), progress_unit(),
-          static_cast<double>(steps - k) / rate);
+          "  step {:>8}/{} ({:.0f} %)  {}  {:.3g} steps/s ({:.3g} {}-steps/s)  ETA {}", k, steps,
+          100.0 * static_cast<double>(k) / static_cast<double>(steps), progress_status(), rate,
+          rate * progress_particles(), progress_unit(), eta_text);
       if (progress_tty_)
         *progress << "\r" << line << "\x1b[K" << (k == steps ? "\n" : "");
       else

@@ -89,16 +89,24 @@ bool SphFluid<Kernel>::densities(FluidState& s) {
   // whenever a slot's kind changed
   if (walls && fast_ && (!grouped_ || grouped_type_ != type_)) {
     nb_.group_rows(
-        kPairGroups, [this](std::int32_t a, std::int32_t b) { return pair_group(a, b); },
+        kPairGroups,
+        [this](std::int32_t q, const std::uint32_t* e, std::int64_t m, std::uint8_t* g) {
+          for (std::int64_t k = 0; k < m; ++k)
+            g[k] = static_cast<std::uint8_t>(pair_group(q, FluidNeighbors::slot(e[k])));
+        },
         group_end_);
     grouped_type_ = type_;
     grouped_ = true;
+    one_body_density();
   }
   const clock::time_point t1 = clock::now();
   times_.neighbors += std::chrono::duration<double>(t1 - t0).count();
   s.d.resize(n);
   s.p.resize(n);
-  const fluid_pairs::Rows rows = pair_rows();
+  // with grouped rows the pairs within one body are left out, their constant sum added
+  const bool grouped = walls && fast_;
+  fluid_pairs::Rows rows = pair_rows();
+  if (grouped) rows.ends = group_end_.data() + static_cast<std::size_t>(kNoPair) * n;
   const double w0 = k_.w(0.0);
 
   // pass 1: number density; then EOS and the packed p/d^2, 1/d, v
@@ -121,6 +129,7 @@ bool SphFluid<Kernel>::densities(FluidState& s) {
       double d = w0;
       for (int u = 0; u < nt; ++u)
         if (q >= part_[u]) d += buf_[u][q];
+      if (grouped) d += one_body_d_[q];
       const int i = order[q];
       const double pr = p_.eos.pressure(p_.mass * d), inv_d = 1.0 / d;
       s.d[i] = d;
@@ -272,6 +281,46 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
     s.wall_force[1] += wf_[2 * u + 1];
   }
   times_.forces += std::chrono::duration<double>(clock::now() - t0).count();
+}
+
+template <class Kernel>
+void SphFluid<Kernel>::one_body_density() {
+  // once per grouping; per-thread buffers summed in thread order, as the density pass
+  const std::size_t n = nb_.size();
+  const int ni = static_cast<int>(n);
+  one_body_d_.assign(n, 0.0);
+  const double rc2 = k_.support() * k_.support();
+  const auto& ent = nb_.entries();
+  const double* sh = nb_.shifts();
+  const std::int64_t* b = group_end_.data() + static_cast<std::size_t>(kNoPair) * n;
+  const std::int64_t* e = group_end_.data() + static_cast<std::size_t>(kOneBody) * n;
+#pragma omp parallel
+  {
+    const int t = fluid_detail::thread_id(), nt = fluid_detail::team_size();
+    const auto [lo, hi] = row_range(t, nt);
+    part_[t] = lo;
+    double* buf = buf_[t].data();
+    std::fill(buf + lo, buf + ni, 0.0);
+    for (int q = lo; q < hi; ++q) {
+      const Vec3 yq = nb_.build_position(q);
+      double sum = 0.0;
+      for (std::int64_t k = b[q]; k < e[q]; ++k) {
+        const int u = FluidNeighbors::slot(ent[k]);
+        const double* st = sh + 4 * FluidNeighbors::code(ent[k]);
+        const double r2 = (yq - nb_.build_position(u) + Vec3(st[0], st[1], st[2])).squaredNorm();
+        if (!(r2 < rc2)) continue;
+        const double w = k_.w(std::sqrt(r2));
+        sum += w;
+        buf[u] += w;
+      }
+      buf[q] += sum;
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (int q = 0; q < ni; ++q)
+      for (int u = 0; u < nt; ++u)
+        if (q >= part_[u]) one_body_d_[q] += buf_[u][q];
+  }
 }
 
 template <class Kernel>

@@ -180,10 +180,21 @@ class SphFluid {
   std::vector<std::vector<double>> buf_;  // per thread: 4 (n + 1) doubles
   std::vector<std::int32_t> type_;        // per slot: -1 fluid, 0 / 1 wall side, 2 + sphere
   // The row groups (kPairGroups of them, in this order) of the force pass with rigid particles
-  enum PairGroup { kFluidFluid, kFluidWall, kFluidSphere, kRigidRigid, kNoPair, kPairGroups };
+  // (kNoPair: rigid pairs without force whose distance may change, as the two walls' particles;
+  // kOneBody: pairs within one rigid body, one sphere or one wall, whose distance does not)
+  enum PairGroup {
+    kFluidFluid,
+    kFluidWall,
+    kFluidSphere,
+    kRigidRigid,
+    kNoPair,
+    kOneBody,
+    kPairGroups
+  };
   std::vector<std::int32_t> grouped_type_;  // type_ when the rows were grouped
   std::vector<std::int64_t> group_end_;     // group_end_[g n + s]: end of group g in row s
   bool grouped_ = false;                    // group_end_ matches the list and grouped_type_
+  std::vector<double> one_body_d_;          // per slot: one_body_density()
   std::vector<double> body_pk_;             // per sphere: V, a, W, 0 (fluid_pairs::SphereBc)
   std::vector<double> body_off_;            // per slot (and the dummy): x_c - X, 0
   std::vector<double> tq_simd_;             // per thread and sphere: the SIMD pass's torque
@@ -219,8 +230,19 @@ class SphFluid {
   void force_rows_scalar(int lo, int hi, double* b, bool walls,
                          const sph_terms::ViscousCoefficients& vc, Vec3& wf0, Vec3& wf1,
                          Vec3* torq) const;
-  // The kind of pair (s, t) of slots, by type_ (kFluidFluid ... kNoPair).
-  int pair_group(std::int32_t s, std::int32_t t) const;
+  // The kind of pair (s, t) of slots, by type_ (kFluidFluid ... kNoPair); rigid pairs as the
+  // scalar loop decides.
+  int pair_group(std::int32_t s, std::int32_t t) const {
+    const int a = type_[s], c = type_[t];
+    if (a < 0 && c < 0) return kFluidFluid;
+    if ((a < 0) != (c < 0)) return (a >= 2 || c >= 2) ? kFluidSphere : kFluidWall;
+    if (a == c) return kOneBody;
+    if ((a < 2 && c < 2) || !p_.model.sphere_sph_pairs) return kNoPair;
+    return kRigidRigid;
+  }
+  // The number density of each slot from its kOneBody pairs, at the build's positions (constant
+  // under the bodies' rigid motion, so the density pass takes it as it stands).
+  void one_body_density();
 };
 
 }  // namespace sphlub

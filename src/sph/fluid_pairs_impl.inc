@@ -348,12 +348,15 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       const vd rf2 = xfx * xfx + xfy * xfy + xfz * xfz;
       const auto nz = rf2 > zero;
       const vd rf = vsqrt(nz ? rf2 : one);
-      const vd irf = one / rf;
       const auto outside = nz & (rf - ba > zero);
+      const vd dfs = rf - ba;
+      // 1 / rf and 1 / max(d_fs, floor) from one division (1 where inside: unused there)
+      const vd den = outside ? (dfs > fl ? dfs : fl) : one;
+      const vd inv = one / (rf * den);
+      const vd irf = den * inv, idfs = rf * inv;
       const vd nx = xfx * irf, ny = xfy * irf, nzv = xfz * irf;
       const vd dcs = ba - (ox * nx + oy * ny + oz * nzv);
-      const vd dfs = rf - ba;
-      const vd q = vmax0(dcs) / (dfs > fl ? dfs : fl);
+      const vd q = vmax0(dcs) * idfs;
       const vd beta = one + (q < bm1 ? q : bm1);
       // W x r_fc (the rigid form's rotation part, and the rigid torque's subtraction)
       const vd wrx = bwy * rz - bwz * ry, wry = bwz * rx - bwx * rz, wrz = bwx * ry - bwy * rx;

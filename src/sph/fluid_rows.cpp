@@ -144,23 +144,11 @@ void SphFluid<Kernel>::force_rows_scalar(int lo, int hi, double* b, bool walls,
 
 template void SphFluid<QuinticSpline>::density_rows_scalar(int, int, double*) const;
 template void SphFluid<WendlandC2>::density_rows_scalar(int, int, double*) const;
-template <class Kernel>
-int SphFluid<Kernel>::pair_group(std::int32_t s, std::int32_t t) const {
-  const int a = type_[s], c = type_[t];
-  if (a < 0 && c < 0) return kFluidFluid;
-  if ((a < 0) != (c < 0)) return (a >= 2 || c >= 2) ? kFluidSphere : kFluidWall;
-  // two rigid particles: as the scalar loop decides
-  if ((a < 2 && c < 2) || a == c || !p_.model.sphere_sph_pairs) return kNoPair;
-  return kRigidRigid;
-}
-
 template void SphFluid<QuinticSpline>::force_rows_scalar(int, int, double*, bool,
                                                          const sph_terms::ViscousCoefficients&,
                                                          Vec3&, Vec3&, Vec3*) const;
 template void SphFluid<WendlandC2>::force_rows_scalar(int, int, double*, bool,
                                                       const sph_terms::ViscousCoefficients&, Vec3&,
                                                       Vec3&, Vec3*) const;
-template int SphFluid<QuinticSpline>::pair_group(std::int32_t, std::int32_t) const;
-template int SphFluid<WendlandC2>::pair_group(std::int32_t, std::int32_t) const;
 
 }  // namespace sphlub
