@@ -220,6 +220,21 @@ ChannelOracle channel_oracle(const Channel& c, const QuinticSpline& k, bool morr
   return o;
 }
 
+// The spheres as rigid bodies with random velocities and angular velocities in [-1, 1].
+std::vector<FluidBody> random_bodies(const Spheres& sp, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<FluidBody> out;
+  for (std::size_t k = 0; k < sp.size(); ++k) {
+    FluidBody b;
+    b.x = sp.x[k];
+    b.v = Vec3(u(rng), u(rng), u(rng));
+    b.w = Vec3(u(rng), u(rng), u(rng));
+    b.a = sp.radius[k];
+    out.push_back(b);
+  }
+  return out;
+}
+
 double max_rel(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double dev = 0.0, amax = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -624,14 +639,7 @@ TEST(Sph, SpheresAgainstOracle) {
   std::mt19937_64 rng(92);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   FluidState s;
-  for (std::size_t k2 = 0; k2 < sp.size(); ++k2) {
-    FluidBody b;
-    b.x = sp.x[k2];
-    b.v = Vec3(u(rng), u(rng), u(rng));
-    b.w = Vec3(u(rng), u(rng), u(rng));
-    b.a = sp.radius[k2];
-    s.bodies.push_back(b);
-  }
+  s.bodies = random_bodies(sp, rng);
   for (std::size_t p = 0; p < l.x.size(); ++p) {
     const int o = carve.owner[p];
     if (o == SphereCarving::kRemoved) continue;
@@ -715,16 +723,8 @@ TEST(Sph, GroupedPassesMatchTheScalarLoopBetweenWalls) {
   sp.add(Vec3(3.4, 2.1, 2.4), 1.0, 1.0);
   const SphereCarving carve = carve_spheres(c.box, c.s.x, sp, 4 * dx, 0.0);
   std::mt19937_64 rng(96);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   FluidState s;
-  for (std::size_t k = 0; k < sp.size(); ++k) {
-    FluidBody b;
-    b.x = sp.x[k];
-    b.v = Vec3(u(rng), u(rng), u(rng));
-    b.w = Vec3(u(rng), u(rng), u(rng));
-    b.a = sp.radius[k];
-    s.bodies.push_back(b);
-  }
+  s.bodies = random_bodies(sp, rng);
   for (std::size_t p = 0; p < c.s.x.size(); ++p) {
     const int o = c.s.wall[p] >= 0 ? -1 : carve.owner[p];
     if (o == SphereCarving::kRemoved) continue;

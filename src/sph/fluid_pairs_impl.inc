@@ -323,7 +323,7 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
       const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
       // per lane: the boundary particle's offset and its sphere (V, a, W); one sphere in its row
-      int kl[kW];
+      int kl[kW] = {};
       vd ox = sox, oy = soy, oz = soz, bvx = svx, bvy = svy, bvz = svz, ba = sa, bwx = swx,
          bwy = swy, bwz = swz;
       if (fluid_row) {
