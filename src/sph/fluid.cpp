@@ -368,8 +368,11 @@ std::size_t SphFluid<Kernel>::memory_bytes() const {
       type_.capacity() * sizeof(std::int32_t) + part_.capacity() * sizeof(int) +
       grouped_type_.capacity() * sizeof(std::int32_t) +
       group_end_.capacity() * sizeof(std::int64_t) +
-      (body_pk_.capacity() + body_off_.capacity() + tq_simd_.capacity()) * sizeof(double) +
-      wf_.capacity() * sizeof(Vec3) + buf_.capacity() * sizeof(std::vector<double>);
+      (body_pk_.capacity() + body_off_.capacity() + tq_simd_.capacity() + one_body_d_.capacity()) *
+          sizeof(double) +
+      live_chunk_.capacity() * sizeof(std::uint32_t) + live_.capacity() +
+      (wf_.capacity() + tq_.capacity()) * sizeof(Vec3) +
+      buf_.capacity() * sizeof(std::vector<double>);
   for (const auto& v : buf_) b += v.capacity() * sizeof(double);
   return b;
 }
