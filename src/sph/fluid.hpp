@@ -72,8 +72,11 @@ struct FluidState {
   // sphere_beta_max - 1) (d_fs = |x_f - X| - a, d_cs = a - (x_c - X).n), and c's pressure and
   // density mirrored from f; inside the sphere (d_fs <= 0) v_fc = v_f - v_c. Boundary particles of
   // different spheres, and of a sphere and a wall, interact as fluid particles do (own pressure,
-  // rigid velocities); those of one sphere never. body_force / body_torque: the SPH force on each
-  // sphere, sum over its boundary particles of f_c, and sum (x_c - X) x f_c.
+  // rigid velocities); those of one sphere never. The number density that a body's particles
+  // give each other (one sphere's boundary particles, one wall's particles) is taken from the
+  // list build's positions, which rigid motion preserves: a caller that moved them otherwise
+  // must rebuild the list (restore_neighbors or a new SphFluid). body_force / body_torque: the
+  // SPH force on each sphere, sum over its boundary particles of f_c, and sum (x_c - X) x f_c.
   std::vector<int> sphere;
   std::vector<FluidBody> bodies;
   std::vector<Vec3> body_force, body_torque;
