@@ -254,6 +254,28 @@ void set_threads(int n) {
 
 }  // namespace
 
+// The pairs of a list, (i, j) in the caller's numbering, with the separation the list gives
+// (y_s - y_t + the image shift, from the positions y that update() wrote with stride 4).
+struct ListedPair {
+  int i, j;
+  Vec3 r;
+};
+std::vector<ListedPair> listed_pairs(const FluidNeighbors& nb, const std::vector<double>& y) {
+  std::vector<ListedPair> out;
+  const auto& order = nb.order();
+  for (std::size_t s = 0; s < nb.size(); ++s)
+    for (std::int64_t k = nb.offsets()[s]; k < nb.offsets()[s + 1]; ++k) {
+      const std::uint32_t e = nb.entries()[k];
+      const int t = FluidNeighbors::slot(e);
+      const double* sh = nb.shifts() + 4 * FluidNeighbors::code(e);
+      out.push_back({order[s], order[t],
+                     Vec3(y[4 * s] - y[4 * t] + sh[0], y[4 * s + 1] - y[4 * t + 1] + sh[1],
+                          y[4 * s + 2] - y[4 * t + 2] + sh[2])});
+      EXPECT_GT(t, static_cast<int>(s));
+    }
+  return out;
+}
+
 // The fluid's list holds exactly the pairs within r_c + skin of the brute-force minimum image,
 // each once, in rows of the smaller slot, with the right image: fully periodic (5+ cells), a
 // small periodic box (fewer than 5 cells per direction) and a box bounded in z.
@@ -263,20 +285,11 @@ TEST(Sph, FluidNeighborsMatchBruteForcePairs) {
     std::vector<double> y(4 * x.size());
     nb.update(box, x, y.data(), 4, true);
     std::set<std::pair<int, int>> got;
-    const auto& order = nb.order();
     double dev = 0.0;
-    for (std::size_t s = 0; s < nb.size(); ++s)
-      for (std::int64_t k = nb.offsets()[s]; k < nb.offsets()[s + 1]; ++k) {
-        const std::uint32_t e = nb.entries()[k];
-        const int t = FluidNeighbors::slot(e);
-        EXPECT_GT(t, static_cast<int>(s));
-        const double* sh = nb.shifts() + 4 * FluidNeighbors::code(e);
-        const Vec3 r(y[4 * s] - y[4 * t] + sh[0], y[4 * s + 1] - y[4 * t + 1] + sh[1],
-                     y[4 * s + 2] - y[4 * t + 2] + sh[2]);
-        const int i = order[s], j = order[t];
-        dev = std::max(dev, (r - box.min_image(x[i] - x[j])).norm());
-        EXPECT_TRUE(got.insert({std::min(i, j), std::max(i, j)}).second);
-      }
+    for (const ListedPair& p : listed_pairs(nb, y)) {
+      dev = std::max(dev, (p.r - box.min_image(x[p.i] - x[p.j])).norm());
+      EXPECT_TRUE(got.insert({std::min(p.i, p.j), std::max(p.i, p.j)}).second);
+    }
     std::set<std::pair<int, int>> want;
     for (std::size_t i = 0; i < x.size(); ++i)
       for (std::size_t j = i + 1; j < x.size(); ++j)
@@ -304,19 +317,11 @@ TEST(Sph, FluidNeighborsKeptListStaysComplete) {
   auto complete = [&](const Box& box, const std::vector<Vec3>& x, const FluidNeighbors& nb,
                       const std::vector<double>& y) {
     std::set<std::pair<int, int>> got;
-    const auto& order = nb.order();
     double dev = 0.0;
-    for (std::size_t s = 0; s < nb.size(); ++s)
-      for (std::int64_t k = nb.offsets()[s]; k < nb.offsets()[s + 1]; ++k) {
-        const std::uint32_t e = nb.entries()[k];
-        const int t = FluidNeighbors::slot(e);
-        const double* sh = nb.shifts() + 4 * FluidNeighbors::code(e);
-        const Vec3 r(y[4 * s] - y[4 * t] + sh[0], y[4 * s + 1] - y[4 * t + 1] + sh[1],
-                     y[4 * s + 2] - y[4 * t + 2] + sh[2]);
-        const int i = order[s], j = order[t];
-        if (r.norm() < rc) dev = std::max(dev, (r - box.min_image(x[i] - x[j])).norm());
-        got.insert({std::min(i, j), std::max(i, j)});
-      }
+    for (const ListedPair& p : listed_pairs(nb, y)) {
+      if (p.r.norm() < rc) dev = std::max(dev, (p.r - box.min_image(x[p.i] - x[p.j])).norm());
+      got.insert({std::min(p.i, p.j), std::max(p.i, p.j)});
+    }
     long missing = 0;
     for (std::size_t i = 0; i < x.size(); ++i)
       for (std::size_t j = i + 1; j < x.size(); ++j)
