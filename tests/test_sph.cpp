@@ -252,8 +252,6 @@ void set_threads(int n) {
 #endif
 }
 
-}  // namespace
-
 // The pairs of a list, (i, j) in the caller's numbering, with the separation the list gives
 // (y_s - y_t + the image shift, from the positions y that update() wrote with stride 4).
 struct ListedPair {
@@ -275,6 +273,8 @@ std::vector<ListedPair> listed_pairs(const FluidNeighbors& nb, const std::vector
     }
   return out;
 }
+
+}  // namespace
 
 // The fluid's list holds exactly the pairs within r_c + skin of the brute-force minimum image,
 // each once, in rows of the smaller slot, with the right image: fully periodic (5+ cells), a
