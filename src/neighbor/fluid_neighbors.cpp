@@ -17,6 +17,9 @@
 #include "neighbor/verlet_list.hpp"
 
 #include <algorithm>
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -49,6 +52,117 @@ int stencil_1d(int c, int n, bool periodic, int out[5]) {
   }
   std::sort(out, out + m);
   return m;
+}
+
+// The candidates t in [k0, k1) of a row's slot at (xi, yi, zi): appends the entry of each one
+// within sqrt(rc2) (minimum image: n = round(d / L) for |d| < L, branch-free; 0 in bounded
+// directions, where half = inf and len = 0) at out, which must hold k1 - k0 entries; returns the
+// new end.
+struct Scan {
+  const double *sx, *sy, *sz;
+  double half[3], len[3], rc2;
+};
+
+inline std::uint32_t entry(int t, int nx, int ny, int nz) {
+  const std::uint32_t code = static_cast<std::uint32_t>(nx + 1) |
+                             (static_cast<std::uint32_t>(ny + 1) << 2) |
+                             (static_cast<std::uint32_t>(nz + 1) << 4);
+  return static_cast<std::uint32_t>(t) | (code << FluidNeighbors::kSlotBits);
+}
+
+std::uint32_t* scan_scalar(const Scan& p, double xi, double yi, double zi, int k0, int k1,
+                           std::uint32_t* out) {
+  for (int t = k0; t < k1; ++t) {
+    double dx = xi - p.sx[t], dy = yi - p.sy[t], dz = zi - p.sz[t];
+    const int nx = (dx > p.half[0]) - (dx < -p.half[0]);
+    const int ny = (dy > p.half[1]) - (dy < -p.half[1]);
+    const int nz = (dz > p.half[2]) - (dz < -p.half[2]);
+    dx -= nx * p.len[0];
+    dy -= ny * p.len[1];
+    dz -= nz * p.len[2];
+    *out = entry(t, nx, ny, nz);
+    out += (dx * dx + dy * dy + dz * dz < p.rc2);
+  }
+  return out;
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+// Byte shuffles that move the 32-bit lanes set in a 4-bit mask to the front, in order.
+struct CompressTable {
+  alignas(16) std::uint8_t b[16][16];
+  CompressTable() {
+    for (int m = 0; m < 16; ++m) {
+      int w = 0;
+      for (int l = 0; l < 4; ++l)
+        if ((m >> l) & 1) {
+          for (int k = 0; k < 4; ++k) b[m][4 * w + k] = static_cast<std::uint8_t>(4 * l + k);
+          ++w;
+        }
+      for (int k = 4 * w; k < 16; ++k) b[m][k] = 0x80;
+    }
+  }
+};
+const CompressTable kCompress;
+
+// The same, 4 candidates at a time with AVX2 (no FMA: the same roundings as scan_scalar, so the
+// same list on every CPU): the entries made in 64-bit lanes, packed to 32 bits, the accepted
+// ones moved to the front and stored as 16 bytes (out has room: at most k1 - k0 entries are
+// written past the accepted ones' end, within the row's candidates).
+__attribute__((target("avx2,popcnt"))) std::uint32_t* scan_avx2(const Scan& p, double xi, double yi,
+                                                                double zi, int k0, int k1,
+                                                                std::uint32_t* out) {
+  const __m256d X = _mm256_set1_pd(xi), Y = _mm256_set1_pd(yi), Z = _mm256_set1_pd(zi);
+  const __m256d one = _mm256_set1_pd(1.0), rc2 = _mm256_set1_pd(p.rc2);
+  __m256d hi[3], lo[3], len[3];
+  for (int k = 0; k < 3; ++k) {
+    hi[k] = _mm256_set1_pd(p.half[k]);
+    lo[k] = _mm256_set1_pd(-p.half[k]);
+    len[k] = _mm256_set1_pd(p.len[k]);
+  }
+  const __m256i ones = _mm256_set1_epi64x(1), step = _mm256_set1_epi64x(4);
+  const __m256i pack = _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0);
+  __m256i slot = _mm256_setr_epi64x(k0, k0 + 1, k0 + 2, k0 + 3);
+  int t = k0;
+  for (; t + 4 <= k1; t += 4) {
+    __m256d d[3] = {_mm256_sub_pd(X, _mm256_loadu_pd(p.sx + t)),
+                    _mm256_sub_pd(Y, _mm256_loadu_pd(p.sy + t)),
+                    _mm256_sub_pd(Z, _mm256_loadu_pd(p.sz + t))};
+    __m256i code = _mm256_setzero_si256();
+    for (int k = 0; k < 3; ++k) {
+      const __m256d g = _mm256_cmp_pd(d[k], hi[k], _CMP_GT_OQ);
+      const __m256d l = _mm256_cmp_pd(d[k], lo[k], _CMP_LT_OQ);
+      const __m256d n = _mm256_sub_pd(_mm256_and_pd(g, one), _mm256_and_pd(l, one));
+      d[k] = _mm256_sub_pd(d[k], _mm256_mul_pd(n, len[k]));
+      // n + 1 = 1 + [g] - [l] = 1 - mask(g) + mask(l), masks all-ones (-1) where true
+      const __m256i n1 =
+          _mm256_add_epi64(_mm256_sub_epi64(ones, _mm256_castpd_si256(g)), _mm256_castpd_si256(l));
+      code = _mm256_or_si256(code, _mm256_slli_epi64(n1, 2 * k));
+    }
+    const __m256d r2 =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(d[0], d[0]), _mm256_mul_pd(d[1], d[1])),
+                      _mm256_mul_pd(d[2], d[2]));
+    const int in = _mm256_movemask_pd(_mm256_cmp_pd(r2, rc2, _CMP_LT_OQ));
+    const __m256i e = _mm256_or_si256(slot, _mm256_slli_epi64(code, FluidNeighbors::kSlotBits));
+    const __m128i e32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(e, pack));
+    const __m128i shuf = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.b[in]));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_shuffle_epi8(e32, shuf));
+    out += __builtin_popcount(static_cast<unsigned>(in));
+    slot = _mm256_add_epi64(slot, step);
+  }
+  return scan_scalar(p, xi, yi, zi, t, k1, out);
+}
+const bool kScanAvx2 = [] {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+#endif
+
+std::uint32_t* scan(const Scan& p, double xi, double yi, double zi, int k0, int k1,
+                    std::uint32_t* out) {
+#if defined(__GNUC__) && defined(__x86_64__)
+  if (kScanAvx2) return scan_avx2(p, xi, yi, zi, k0, k1, out);
+#endif
+  return scan_scalar(p, xi, yi, zi, k0, k1, out);
 }
 
 }  // namespace
@@ -259,6 +373,7 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
     half[k] = box.periodic[k] ? 0.5 * box.length[k] : std::numeric_limits<double>::infinity();
   }
   const double rc2 = rc * rc;
+  const Scan scan_p{sx, sy, sz, {half[0], half[1], half[2]}, {len[0], len[1], len[2]}, rc2};
 
   // Reserve about the expected count once, so that the append rarely reallocates.
   {
@@ -323,21 +438,7 @@ void FluidNeighbors::build(const Box& box, const std::vector<Vec3>& x) {
           for (int r = 0; r < nr; ++r) {
             const int k0 = r == 0 ? s + 1 : start[rb[r]];  // range 0 starts with cell c itself
             const int k1 = start[re[r]];
-            for (int t = k0; t < k1; ++t) {
-              double dx = xi - sx[t], dy = yi - sy[t], dz = zi - sz[t];
-              // n = round(d / L) for |d| < L, branch-free; 0 in bounded directions
-              const int nx = (dx > half[0]) - (dx < -half[0]);
-              const int ny = (dy > half[1]) - (dy < -half[1]);
-              const int nz = (dz > half[2]) - (dz < -half[2]);
-              dx -= nx * len[0];
-              dy -= ny * len[1];
-              dz -= nz * len[2];
-              const std::uint32_t code = static_cast<std::uint32_t>(nx + 1) |
-                                         (static_cast<std::uint32_t>(ny + 1) << 2) |
-                                         (static_cast<std::uint32_t>(nz + 1) << 4);
-              *out = static_cast<std::uint32_t>(t) | (code << kSlotBits);
-              out += (dx * dx + dy * dy + dz * dz < rc2);
-            }
+            out = scan(scan_p, xi, yi, zi, k0, k1, out);
           }
           cursor = static_cast<std::size_t>(out - local.data());
           row_len[s - s_begin] = static_cast<std::int64_t>(cursor - row_begin);
