@@ -285,42 +285,39 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
 
 template <class Kernel>
 void SphFluid<Kernel>::one_body_density() {
-  // once per grouping; per-thread buffers summed in thread order, as the density pass
+  // Once per grouping, by the SIMD density pass over the kOneBody part of each row with the
+  // packed positions set to the build's for the while (the same sums whatever the current
+  // positions, so a restarted run gets the same); per-thread buffers summed in thread order.
   const std::size_t n = nb_.size();
   const int ni = static_cast<int>(n);
   one_body_d_.assign(n, 0.0);
-  const double rc2 = k_.support() * k_.support();
-  const auto& ent = nb_.entries();
-  const double* sh = nb_.shifts();
-  const std::int64_t* b = group_end_.data() + static_cast<std::size_t>(kNoPair) * n;
-  const std::int64_t* e = group_end_.data() + static_cast<std::size_t>(kOneBody) * n;
+  std::vector<double> now(3 * n);
+  for (std::size_t q = 0; q < n; ++q) {
+    std::copy(pk_[q].y, pk_[q].y + 3, now.data() + 3 * q);
+    const Vec3 b = nb_.build_position(q);
+    std::copy(b.data(), b.data() + 3, pk_[q].y);
+  }
+  fluid_pairs::Rows rows = pair_rows();
+  rows.live = nullptr;  // no live masks from this pass
+  rows.live_chunk = nullptr;
+  rows.begins = group_end_.data() + static_cast<std::size_t>(kNoPair) * n;
+  rows.ends = group_end_.data() + static_cast<std::size_t>(kOneBody) * n;
 #pragma omp parallel
   {
     const int t = fluid_detail::thread_id(), nt = fluid_detail::team_size();
     const auto [lo, hi] = row_range(t, nt);
     part_[t] = lo;
     double* buf = buf_[t].data();
-    std::fill(buf + lo, buf + ni, 0.0);
-    for (int q = lo; q < hi; ++q) {
-      const Vec3 yq = nb_.build_position(q);
-      double sum = 0.0;
-      for (std::int64_t k = b[q]; k < e[q]; ++k) {
-        const int u = FluidNeighbors::slot(ent[k]);
-        const double* st = sh + 4 * FluidNeighbors::code(ent[k]);
-        const double r2 = (yq - nb_.build_position(u) + Vec3(st[0], st[1], st[2])).squaredNorm();
-        if (!(r2 < rc2)) continue;
-        const double w = k_.w(std::sqrt(r2));
-        sum += w;
-        buf[u] += w;
-      }
-      buf[q] += sum;
-    }
+    std::fill(buf + lo, buf + ni + 1, 0.0);
+    fluid_pairs::density_rows(rows, kc_, lo, hi, buf);
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (int q = 0; q < ni; ++q)
       for (int u = 0; u < nt; ++u)
         if (q >= part_[u]) one_body_d_[q] += buf_[u][q];
   }
+  for (std::size_t q = 0; q < n; ++q)
+    std::copy(now.data() + 3 * q, now.data() + 3 * q + 3, pk_[q].y);
 }
 
 template <class Kernel>
