@@ -182,8 +182,11 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       d[5] = b.w[1];
       d[6] = b.w[2];
     }
-    body_off_.assign(nbody > 0 ? 4 * (n + 1) : 0, 0.0);
+    // the boundary particles' offsets (the passes read no other slot's entry as an offset, so
+    // the array is only sized here, not cleared each step)
+    body_off_.resize(nbody > 0 ? 4 * (n + 1) : 0, 0.0);
     if (nbody > 0) {
+#pragma omp parallel for schedule(static)
       for (int q = 0; q < ni; ++q) {
         if (type_[q] < 2) continue;
         const Vec3 o =

@@ -205,26 +205,85 @@ inline void add_row(double* buf4, int s, vd sx, vd sy, vd sz) {
   bs[2] += hsum(sz);
 }
 
+// Row s's own particle, in every lane: position, P = p/d^2, velocity, 1/d.
+struct RowParticle {
+  vd x, y, z, pd, vx, vy, vz, id;
+};
+inline RowParticle row_particle(const Rows& R, int s) {
+  const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
+  return {bcast(ps[0]), bcast(ps[1]), bcast(ps[2]), bcast(ps[3]),
+          bcast(ps[4]), bcast(ps[5]), bcast(ps[6]), bcast(ps[7])};
+}
+
+// A chunk's neighbours: their codes decoded, their packed data gathered, the pair geometry.
+struct Neighbours {
+  Chunk c;
+  vd X, Y, Z, P, VX, VY, VZ, ID;
+  PairGeometry g;
+};
+template <KernelKind K>
+inline Neighbours neighbours(const std::uint32_t* codes, const Rows& R, const RowParticle& i,
+                             const KernelCoeffs& kc) {
+  Neighbours n;
+  decode(codes, R, n.c);
+  gather_all(n.c.p, n.c.sh, n.X, n.Y, n.Z, n.P, n.VX, n.VY, n.VZ, n.ID);
+  n.g = pair_geometry<K>(i.x, i.y, i.z, n.X, n.Y, n.Z, kc);
+  return n;
+}
+
+// The zero image shift for each lane: offsets and spheres are gathered as they stand.
+inline void no_shift(const Rows& R, const double* zsh[kW]) {
+  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
+}
+
+// The walls' forces of a pass, lane by lane until flushed: -f on side 0 where m0, side 1 where m1.
+struct WallSums {
+  vd x[2] = {{}, {}}, y[2] = {{}, {}}, z[2] = {{}, {}};
+  template <class Mask>  // the comparison result type
+  void take(Mask m0, Mask m1, const Force& f) {
+    const vd zero = {};
+    x[0] -= m0 ? f.x : zero;
+    y[0] -= m0 ? f.y : zero;
+    z[0] -= m0 ? f.z : zero;
+    x[1] -= m1 ? f.x : zero;
+    y[1] -= m1 ? f.y : zero;
+    z[1] -= m1 ? f.z : zero;
+  }
+  void flush(double wall[6]) const {
+    for (int side = 0; side < 2; ++side) {
+      wall[3 * side] += hsum(x[side]);
+      wall[3 * side + 1] += hsum(y[side]);
+      wall[3 * side + 2] += hsum(z[side]);
+    }
+  }
+};
+
+// torque[3 k_l + 0..2] -= (qx, qy, qz)[l] for the lanes with k_l >= 0.
+inline void torque_sub(double* torque, const int k[kW], vd qx, vd qy, vd qz) {
+  for (int l = 0; l < kW; ++l) {
+    if (k[l] < 0) continue;
+    double* tk = torque + 3 * static_cast<std::ptrdiff_t>(k[l]);
+    tk[0] -= qx[l];
+    tk[1] -= qy[l];
+    tk[2] -= qz[l];
+  }
+}
+
 template <KernelKind K>
 void force_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b, int s_begin, int s_end,
                   double* buf4) {
   for (int s = s_begin; s < s_end; ++s) {
-    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
-    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
-    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const RowParticle i = row_particle(R, s);
     vd sx = {}, sy = {}, sz = {};
     for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
-      Chunk c;
-      decode(codes, R, c);
-      vd X, Y, Z, P, VX, VY, VZ, ID;
-      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
-      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
-      const Force f = pair_force(pdi + P, g.F, g.F * idi * ID, g.dx, g.dy, g.dz, g.rinv, vxi - VX,
-                                 vyi - VY, vzi - VZ, a, b);
+      const Neighbours n = neighbours<K>(codes, R, i, kc);
+      const PairGeometry& g = n.g;
+      const Force f = pair_force(i.pd + n.P, g.F, g.F * i.id * n.ID, g.dx, g.dy, g.dz, g.rinv,
+                                 i.vx - n.VX, i.vy - n.VY, i.vz - n.VZ, a, b);
       sx += f.x;
       sy += f.y;
       sz += f.z;
-      scatter(c, buf4, f.x, f.y, f.z);
+      scatter(n.c, buf4, f.x, f.y, f.z);
     });
     add_row(buf4, s, sx, sy, sz);
   }
@@ -238,35 +297,30 @@ void wall_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                  double wall[6]) {
   const vd zero = {}, one = bcast(1.0), z0 = bcast(bc.z[0]), z1 = bcast(bc.z[1]);
   const vd u0 = bcast(bc.speed[0]), u1 = bcast(bc.speed[1]);
-  vd wx[2] = {{}, {}}, wy[2] = {{}, {}}, wz[2] = {{}, {}};  // -f per side
+  WallSums ws;
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
-    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
-    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
-    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const RowParticle i = row_particle(R, s);
     const bool fluid_row = kind[s] < 0;
     vd sx = {}, sy = {}, sz = {};
     for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
-      Chunk c;
-      decode(codes, R, c);
-      vd X, Y, Z, P, VX, VY, VZ, ID;
-      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
-      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      const Neighbours n = neighbours<K>(codes, R, i, kc);
+      const PairGeometry& g = n.g;
       vd side = {};  // 1 on side 1
       if (fluid_row) {
-        for (int l = 0; l < kW; ++l) side[l] = c.slot[l] != R.dummy && kind[c.slot[l]] == 1;
+        for (int l = 0; l < kW; ++l) side[l] = n.c.slot[l] != R.dummy && kind[n.c.slot[l]] == 1;
       } else {
         side = bcast(kind[s] == 1 ? 1.0 : 0.0);
       }
       const auto top = side > zero;
       const vd zw = top ? z1 : z0, uw = top ? u1 : u0;
       // A: the fluid particle (s in a fluid row, t in a wall row)
-      const vd sa = vabs((fluid_row ? zi : Z) - zw), sb = vabs((fluid_row ? Z : zi) - zw);
+      const vd sa = vabs((fluid_row ? i.z : n.Z) - zw), sb = vabs((fluid_row ? n.Z : i.z) - zw);
       vd beta = one + sb / (sa > bcast(bc.floor) ? sa : bcast(bc.floor));
       beta = beta < bcast(bc.beta_max) ? beta : bcast(bc.beta_max);
-      const vd vx = beta * ((fluid_row ? vxi : VX) - uw), vy = beta * (fluid_row ? vyi : VY),
-               vz = beta * (fluid_row ? vzi : VZ);
-      const vd pa = fluid_row ? pdi : P, ia = fluid_row ? idi : ID;
+      const vd vx = beta * ((fluid_row ? i.vx : n.VX) - uw), vy = beta * (fluid_row ? i.vy : n.VY),
+               vz = beta * (fluid_row ? i.vz : n.VZ);
+      const vd pa = fluid_row ? i.pd : n.P, ia = fluid_row ? i.id : n.ID;
       const vd sg = fluid_row ? one : -one;  // r = x_A - x_B = sg (y_s - y_t)
       const Force f = pair_force(pa + pa, g.F, g.F * ia * ia, sg * g.dx, sg * g.dy, sg * g.dz,
                                  g.rinv, vx, vy, vz, a, b);
@@ -275,22 +329,13 @@ void wall_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
         sy += f.y;
         sz += f.z;
       } else {
-        scatter(c, buf4, -f.x, -f.y, -f.z);
+        scatter(n.c, buf4, -f.x, -f.y, -f.z);
       }
-      wx[0] -= top ? zero : f.x;
-      wy[0] -= top ? zero : f.y;
-      wz[0] -= top ? zero : f.z;
-      wx[1] -= top ? f.x : zero;
-      wy[1] -= top ? f.y : zero;
-      wz[1] -= top ? f.z : zero;
+      ws.take(~top, top, f);
     });
     if (fluid_row) add_row(buf4, s, sx, sy, sz);
   }
-  for (int side = 0; side < 2; ++side) {
-    wall[3 * side] += hsum(wx[side]);
-    wall[3 * side + 1] += hsum(wy[side]);
-    wall[3 * side + 2] += hsum(wz[side]);
-  }
+  ws.flush(wall);
 }
 
 // Fluid-sphere pairs (fluid_pairs.hpp, SphereBc): fluid particle f, boundary particle c of
@@ -300,13 +345,11 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                    const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end,
                    double* buf4, double* torque) {
   const vd zero = {}, one = bcast(1.0), fl = bcast(bc.floor), bm1 = bcast(bc.beta_max - 1.0);
-  const double* zsh[kW];  // no shift: the offsets and spheres are gathered as they stand
-  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
+  const double* zsh[kW];
+  no_shift(R, zsh);
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
-    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
-    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
-    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const RowParticle i = row_particle(R, s);
     const bool fluid_row = kind[s] < 0;
     const int ks = fluid_row ? 0 : kind[s] - 2;
     // a boundary particle's row: its offset and sphere, the same in every lane
@@ -317,12 +360,11 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     const vd swx = bcast(sb[4]), swy = bcast(sb[5]), swz = bcast(sb[6]);
     vd sx = {}, sy = {}, sz = {}, tx = {}, ty = {}, tz = {};
     for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
-      Chunk c;
-      decode(codes, R, c);
-      vd X, Y, Z, P, VX, VY, VZ, ID;
-      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
-      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
+      const Neighbours n = neighbours<K>(codes, R, i, kc);
+      const Chunk& c = n.c;
+      const PairGeometry& g = n.g;
       // per lane: the boundary particle's offset and its sphere (V, a, W); one sphere in its row
+      // (kl: the lane's sphere, -1 for the dummy)
       int kl[kW] = {};
       vd ox = sox, oy = soy, oz = soz, bvx = svx, bvy = svy, bvz = svz, ba = sa, bwx = swx,
          bwy = swy, bwz = swz;
@@ -331,9 +373,9 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
         const double* bp[kW];
         for (int l = 0; l < kW; ++l) {
           const int cs = c.slot[l];
-          kl[l] = cs != R.dummy ? kind[cs] - 2 : 0;
+          kl[l] = cs != R.dummy ? kind[cs] - 2 : -1;
           op[l] = bc.offset + 4 * static_cast<std::ptrdiff_t>(cs);
-          bp[l] = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l]);
+          bp[l] = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l] >= 0 ? kl[l] : 0);
         }
         vd unused;
         gather_xyz(op, zsh, ox, oy, oz);
@@ -341,9 +383,11 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       }
       const vd sg = fluid_row ? one : -one;  // r_fc = sg (y_s - y_t)
       const vd rx = sg * g.dx, ry = sg * g.dy, rz = sg * g.dz;
-      const vd fvx = fluid_row ? vxi : VX, fvy = fluid_row ? vyi : VY, fvz = fluid_row ? vzi : VZ;
-      const vd cvx = fluid_row ? VX : vxi, cvy = fluid_row ? VY : vyi, cvz = fluid_row ? VZ : vzi;
-      const vd pf = fluid_row ? pdi : P, idf = fluid_row ? idi : ID;
+      const vd fvx = fluid_row ? i.vx : n.VX, fvy = fluid_row ? i.vy : n.VY,
+               fvz = fluid_row ? i.vz : n.VZ;
+      const vd cvx = fluid_row ? n.VX : i.vx, cvy = fluid_row ? n.VY : i.vy,
+               cvz = fluid_row ? n.VZ : i.vz;
+      const vd pf = fluid_row ? i.pd : n.P, idf = fluid_row ? i.id : n.ID;
       const vd xfx = rx + ox, xfy = ry + oy, xfz = rz + oz;
       const vd rf2 = xfx * xfx + xfy * xfy + xfz * xfz;
       const auto nz = rf2 > zero;
@@ -395,13 +439,7 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
         sy += f.y;
         sz += f.z;
         scatter(c, buf4, f.x, f.y, f.z);
-        for (int l = 0; l < kW; ++l) {
-          if (c.slot[l] == R.dummy) continue;
-          double* tk = torque + 3 * static_cast<std::ptrdiff_t>(kl[l]);
-          tk[0] -= qx[l];
-          tk[1] -= qy[l];
-          tk[2] -= qz[l];
-        }
+        torque_sub(torque, kl, qx, qy, qz);
       } else {
         sx -= f.x;
         sy -= f.y;
@@ -431,59 +469,42 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                   double* buf4, double wall[6], double* torque) {
   const vd zero = {};
   const double* zsh[kW];
-  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
-  vd wx[2] = {{}, {}}, wy[2] = {{}, {}}, wz[2] = {{}, {}};
+  no_shift(R, zsh);
+  WallSums ws;
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
-    const double* ps = R.pk + 8 * static_cast<std::ptrdiff_t>(s);
-    const vd xi = bcast(ps[0]), yi = bcast(ps[1]), zi = bcast(ps[2]), pdi = bcast(ps[3]);
-    const vd vxi = bcast(ps[4]), vyi = bcast(ps[5]), vzi = bcast(ps[6]), idi = bcast(ps[7]);
+    const RowParticle i = row_particle(R, s);
     const int ks = kind[s];
     const double* so = offset + 4 * static_cast<std::ptrdiff_t>(s);
     const vd sox = bcast(so[0]), soy = bcast(so[1]), soz = bcast(so[2]);
     vd sx = {}, sy = {}, sz = {};
     for_live_chunks(R, s, [&](const std::uint32_t* codes) SPHLUB_INLINE {
-      Chunk c;
-      decode(codes, R, c);
-      vd X, Y, Z, P, VX, VY, VZ, ID;
-      gather_all(c.p, c.sh, X, Y, Z, P, VX, VY, VZ, ID);
-      const PairGeometry g = pair_geometry<K>(xi, yi, zi, X, Y, Z, kc);
-      const Force f = pair_force(pdi + P, g.F, g.F * idi * ID, g.dx, g.dy, g.dz, g.rinv, vxi - VX,
-                                 vyi - VY, vzi - VZ, a, b);
+      const Neighbours n = neighbours<K>(codes, R, i, kc);
+      const PairGeometry& g = n.g;
+      const Force f = pair_force(i.pd + n.P, g.F, g.F * i.id * n.ID, g.dx, g.dy, g.dz, g.rinv,
+                                 i.vx - n.VX, i.vy - n.VY, i.vz - n.VZ, a, b);
       sx += f.x;
       sy += f.y;
       sz += f.z;
-      scatter(c, buf4, f.x, f.y, f.z);
+      scatter(n.c, buf4, f.x, f.y, f.z);
       // the neighbours' kinds: a wall particle's side takes -f, a sphere's torque -o_t x f
-      int kt[kW];
+      int kt[kW];  // the lane's sphere, -1 for none
       const double* op[kW];
       vd side0 = {}, side1 = {};
       bool any_sphere = false;
       for (int l = 0; l < kW; ++l) {
-        kt[l] = c.slot[l] != R.dummy ? kind[c.slot[l]] : -1;
-        side0[l] = kt[l] == 0;
-        side1[l] = kt[l] == 1;
-        any_sphere = any_sphere || kt[l] >= 2;
-        op[l] = offset + 4 * static_cast<std::ptrdiff_t>(c.slot[l]);
+        const int k = n.c.slot[l] != R.dummy ? kind[n.c.slot[l]] : -1;
+        side0[l] = k == 0;
+        side1[l] = k == 1;
+        kt[l] = k >= 2 ? k - 2 : -1;
+        any_sphere = any_sphere || k >= 2;
+        op[l] = offset + 4 * static_cast<std::ptrdiff_t>(n.c.slot[l]);
       }
-      const auto m0 = side0 > zero, m1 = side1 > zero;
-      wx[0] -= m0 ? f.x : zero;
-      wy[0] -= m0 ? f.y : zero;
-      wz[0] -= m0 ? f.z : zero;
-      wx[1] -= m1 ? f.x : zero;
-      wy[1] -= m1 ? f.y : zero;
-      wz[1] -= m1 ? f.z : zero;
+      ws.take(side0 > zero, side1 > zero, f);
       if (any_sphere) {
         vd ox, oy, oz;
         gather_xyz(op, zsh, ox, oy, oz);
-        const vd qx = oy * f.z - oz * f.y, qy = oz * f.x - ox * f.z, qz = ox * f.y - oy * f.x;
-        for (int l = 0; l < kW; ++l) {
-          if (kt[l] < 2) continue;
-          double* tk = torque + 3 * static_cast<std::ptrdiff_t>(kt[l] - 2);
-          tk[0] -= qx[l];
-          tk[1] -= qy[l];
-          tk[2] -= qz[l];
-        }
+        torque_sub(torque, kt, oy * f.z - oz * f.y, oz * f.x - ox * f.z, ox * f.y - oy * f.x);
       }
     });
     add_row(buf4, s, sx, sy, sz);
@@ -498,11 +519,7 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       tk[2] += hsum(sox * sy - soy * sx);
     }
   }
-  for (int side = 0; side < 2; ++side) {
-    wall[3 * side] += hsum(wx[side]);
-    wall[3 * side + 1] += hsum(wy[side]);
-    wall[3 * side + 2] += hsum(wz[side]);
-  }
+  ws.flush(wall);
 }
 
 void density_rows_impl(const Rows& R, const KernelCoeffs& kc, int s0, int s1, double* buf) {
