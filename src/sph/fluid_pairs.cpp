@@ -148,65 +148,158 @@ inline void scatter_sub(double* const dst[4], vd FX, vd FY, vd FZ) {
 #pragma GCC pop_options
 #endif
 
-namespace {
-bool pick_avx2() {
-  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
-  if (env != nullptr && std::atoi(env) == 2) return false;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f,avx512dq,avx2,fma"))), \
+                             apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx512f,avx512dq,avx2,fma")
+// GCC 12's AVX-512 intrinsics (unpack, insert) pass an intentionally undefined source that
+// -Wuninitialized reports as used; a false positive, silenced for this region only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+namespace avx512 {
+constexpr int kW = 8;
+typedef double vd __attribute__((vector_size(64)));
+typedef long long vm __attribute__((vector_size(64)));
+inline vd bcast(double x) {
+  return _mm512_set1_pd(x);
 }
-const bool kUseAvx2 = pick_avx2();
+inline vd vsqrt(vd v) {
+  return _mm512_sqrt_pd(v);
+}
+inline unsigned lane_bits(vm m) {
+  return static_cast<unsigned>(_mm512_movepi64_mask(reinterpret_cast<__m512i>(m)));
+}
+// Eight 4-double rows r_l (r[l] and r[l + 4] paired in one register: z_l = [r_l | r_{l+4}]) to
+// their four columns c_k[l] = r_l[k]: unpack within 128-bit lanes, then one two-source permute
+// per column.
+inline void transpose8x4(__m512d z0, __m512d z1, __m512d z2, __m512d z3, vd& c0, vd& c1, vd& c2,
+                         vd& c3) {
+  const __m512d t0 = _mm512_unpacklo_pd(z0, z1), t1 = _mm512_unpackhi_pd(z0, z1);
+  const __m512d t2 = _mm512_unpacklo_pd(z2, z3), t3 = _mm512_unpackhi_pd(z2, z3);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+  const __m512i hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  c0 = _mm512_permutex2var_pd(t0, lo, t2);
+  c1 = _mm512_permutex2var_pd(t1, lo, t3);
+  c2 = _mm512_permutex2var_pd(t0, hi, t2);
+  c3 = _mm512_permutex2var_pd(t1, hi, t3);
+}
+inline __m512d pair_rows(__m256d a, __m256d b) {  // [a | b]
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(a), b, 1);
+}
+inline __m256d row(const double* p, const double* sh) {
+  return _mm256_sub_pd(_mm256_loadu_pd(p), _mm256_loadu_pd(sh));
+}
+inline void gather4(const double* const p[8], const double* const sh[8], vd& c0, vd& c1, vd& c2,
+                    vd& c3) {
+  transpose8x4(pair_rows(row(p[0], sh[0]), row(p[4], sh[4])),
+               pair_rows(row(p[1], sh[1]), row(p[5], sh[5])),
+               pair_rows(row(p[2], sh[2]), row(p[6], sh[6])),
+               pair_rows(row(p[3], sh[3]), row(p[7], sh[7])), c0, c1, c2, c3);
+}
+inline void gather_xyz(const double* const p[8], const double* const sh[8], vd& X, vd& Y, vd& Z) {
+  vd unused;
+  gather4(p, sh, X, Y, Z, unused);
+}
+inline void gather_all(const double* const p[8], const double* const sh[8], vd& X, vd& Y, vd& Z,
+                       vd& P, vd& VX, vd& VY, vd& VZ, vd& ID) {
+  gather4(p, sh, X, Y, Z, P);
+  const auto hi = [&](int l) { return _mm256_loadu_pd(p[l] + 4); };
+  transpose8x4(pair_rows(hi(0), hi(4)), pair_rows(hi(1), hi(5)), pair_rows(hi(2), hi(6)),
+               pair_rows(hi(3), hi(7)), VX, VY, VZ, ID);
+}
+// Lane by lane in order, so a repeated dst (the padding's dummy) is fine.
+inline void scatter_sub(double* const dst[8], vd FX, vd FY, vd FZ) {
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d t0 = _mm512_unpacklo_pd(FX, FY), t1 = _mm512_unpackhi_pd(FX, FY);
+  const __m512d t2 = _mm512_unpacklo_pd(FZ, zero), t3 = _mm512_unpackhi_pd(FZ, zero);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+  const __m512i hi = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+  const __m512d r02 = _mm512_permutex2var_pd(t0, lo, t2), r46 = _mm512_permutex2var_pd(t0, hi, t2);
+  const __m512d r13 = _mm512_permutex2var_pd(t1, lo, t3), r57 = _mm512_permutex2var_pd(t1, hi, t3);
+  const auto sub = [&](int l, __m256d f) {
+    _mm256_storeu_pd(dst[l], _mm256_sub_pd(_mm256_loadu_pd(dst[l]), f));
+  };
+  sub(0, _mm512_castpd512_pd256(r02));
+  sub(1, _mm512_castpd512_pd256(r13));
+  sub(2, _mm512_extractf64x4_pd(r02, 1));
+  sub(3, _mm512_extractf64x4_pd(r13, 1));
+  sub(4, _mm512_castpd512_pd256(r46));
+  sub(5, _mm512_castpd512_pd256(r57));
+  sub(6, _mm512_extractf64x4_pd(r46, 1));
+  sub(7, _mm512_extractf64x4_pd(r57, 1));
+}
+#include "sph/fluid_pairs_impl.inc"
+}  // namespace avx512
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC diagnostic pop
+#pragma GCC pop_options
+#endif
+
+namespace {
+// SPHLUB_FLUID_SIMD=2: SSE2, =4: AVX2 (otherwise the widest the CPU has).
+enum class Isa { kSse2, kAvx2, kAvx512 };
+Isa pick_isa() {
+  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
+  const int want = env != nullptr ? std::atoi(env) : 8;
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 =
+      avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  if (want == 2 || !avx2) return Isa::kSse2;
+  if (want == 4 || !avx512) return Isa::kAvx2;
+  return Isa::kAvx512;
+}
+const Isa kIsa = pick_isa();
 }  // namespace
 
-void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_end, double* buf) {
-  if (kUseAvx2) {
-    avx2::density_rows_impl(rows, k, s_begin, s_end, buf);
-  } else {
-    sse2::density_rows_impl(rows, k, s_begin, s_end, buf);
+#define SPHLUB_FLUID_DISPATCH(call) \
+  switch (kIsa) {                   \
+    case Isa::kAvx512:              \
+      avx512::call;                 \
+      break;                        \
+    case Isa::kAvx2:                \
+      avx2::call;                   \
+      break;                        \
+    default:                        \
+      sse2::call;                   \
   }
+
+void density_rows(const Rows& rows, const KernelCoeffs& k, int s_begin, int s_end, double* buf) {
+  SPHLUB_FLUID_DISPATCH(density_rows_impl(rows, k, s_begin, s_end, buf))
 }
 
 void force_rows(const Rows& rows, const KernelCoeffs& k, double a, double b, int s_begin, int s_end,
                 double* buf4) {
-  if (kUseAvx2) {
-    avx2::force_rows_impl(rows, k, a, b, s_begin, s_end, buf4);
-  } else {
-    sse2::force_rows_impl(rows, k, a, b, s_begin, s_end, buf4);
-  }
+  SPHLUB_FLUID_DISPATCH(force_rows_impl(rows, k, a, b, s_begin, s_end, buf4))
 }
 
 void wall_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                const std::int32_t* kind, const WallBc& bc, int s_begin, int s_end, double* buf4,
                double wall[6]) {
-  if (kUseAvx2) {
-    avx2::wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall);
-  } else {
-    sse2::wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall);
-  }
+  SPHLUB_FLUID_DISPATCH(wall_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, wall))
 }
 
 void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                  const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end, double* buf4,
                  double* torque) {
-  if (kUseAvx2) {
-    avx2::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
-  } else {
-    sse2::sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque);
-  }
+  SPHLUB_FLUID_DISPATCH(sphere_rows_impl(rows, k, a, b, kind, bc, s_begin, s_end, buf4, torque))
 }
 
 void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                 const std::int32_t* kind, const double* offset, int s_begin, int s_end,
                 double* buf4, double wall[6], double* torque) {
-  if (kUseAvx2) {
-    avx2::rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque);
-  } else {
-    sse2::rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque);
-  }
+  SPHLUB_FLUID_DISPATCH(
+      rigid_rows_impl(rows, k, a, b, kind, offset, s_begin, s_end, buf4, wall, torque))
 }
 
 int simd_lanes() {
-  return kUseAvx2 ? 4 : 2;
+  return kIsa == Isa::kAvx512 ? 8 : kIsa == Isa::kAvx2 ? 4 : 2;
 }
 
 #else  // no x86 SIMD: the same passes, one lane at a time through GCC vector types of width 1
