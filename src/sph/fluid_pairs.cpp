@@ -30,10 +30,25 @@
 
 namespace sphlub::fluid_pairs {
 
+// The live entries of a chunk (bit l of `bits`: src[l] is live) to dst[0 .. count), in order,
+// without branches; writes all W entries of dst (the dead ones after the live). Returns the count.
+template <int W>
+inline int compress_scalar(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
+  int m = 0;
+  for (int l = 0; l < W; ++l) {
+    dst[m] = src[l];
+    m += static_cast<int>((bits >> l) & 1u);
+  }
+  return m;
+}
+
 #if SPHLUB_FLUID_X86
 
 namespace sse2 {
 constexpr int kW = 2;
+inline int compress(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
+  return compress_scalar<kW>(src, bits, dst);
+}
 typedef double vd __attribute__((vector_size(16)));
 typedef long long vm __attribute__((vector_size(16)));
 inline vd bcast(double x) {
@@ -93,6 +108,33 @@ inline void scatter_sub(double* const dst[2], vd FX, vd FY, vd FZ) {
 #endif
 namespace avx2 {
 constexpr int kW = 4;
+// compress_scalar's contract by one byte shuffle, from a table of the 16 lane masks.
+struct CompressTable {
+  alignas(16) std::uint8_t shuffle[16][16];
+  int count[16];
+};
+constexpr CompressTable make_compress_table() {
+  CompressTable t{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int k = 0;
+    for (int l = 0; l < 4; ++l) {
+      if (((mask >> l) & 1) == 0) continue;
+      for (int byte = 0; byte < 4; ++byte)
+        t.shuffle[mask][4 * k + byte] = static_cast<std::uint8_t>(4 * l + byte);
+      ++k;
+    }
+    for (int i = 4 * k; i < 16; ++i) t.shuffle[mask][i] = 0x80;  // zero
+    t.count[mask] = k;
+  }
+  return t;
+}
+constexpr CompressTable kCompress = make_compress_table();
+inline int compress(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
+  const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src));
+  const __m128i sh = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.shuffle[bits]));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), _mm_shuffle_epi8(v, sh));
+  return kCompress.count[bits];
+}
 typedef double vd __attribute__((vector_size(32)));
 typedef long long vm __attribute__((vector_size(32)));
 inline vd bcast(double x) {
@@ -149,11 +191,11 @@ inline void scatter_sub(double* const dst[4], vd FX, vd FY, vd FZ) {
 #endif
 
 #if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f,avx512dq,avx2,fma"))), \
+#pragma clang attribute push(__attribute__((target("avx512f,avx512dq,avx512vl,popcnt,avx2,fma"))), \
                              apply_to = function)
 #else
 #pragma GCC push_options
-#pragma GCC target("avx512f,avx512dq,avx2,fma")
+#pragma GCC target("avx512f,avx512dq,avx512vl,popcnt,avx2,fma")
 // GCC 12's AVX-512 intrinsics (unpack, insert) pass an intentionally undefined source that
 // -Wuninitialized reports as used; a false positive, silenced for this region only.
 #pragma GCC diagnostic push
@@ -162,6 +204,14 @@ inline void scatter_sub(double* const dst[4], vd FX, vd FY, vd FZ) {
 #endif
 namespace avx512 {
 constexpr int kW = 8;
+// compress_scalar's contract by one register compress (to a register, then stored: the
+// compress-to-memory form is microcoded on some CPUs).
+inline int compress(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
+  const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst),
+                      _mm256_maskz_compress_epi32(static_cast<__mmask8>(bits), v));
+  return __builtin_popcount(bits);
+}
 typedef double vd __attribute__((vector_size(64)));
 typedef long long vm __attribute__((vector_size(64)));
 inline vd bcast(double x) {
@@ -249,8 +299,9 @@ Isa pick_isa() {
   const int want = env != nullptr ? std::atoi(env) : 8;
   __builtin_cpu_init();
   const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  const bool avx512 =
-      avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
+                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+                      __builtin_cpu_supports("popcnt");
   if (want == 2 || !avx2) return Isa::kSse2;
   if (want == 4 || !avx512) return Isa::kAvx2;
   return Isa::kAvx512;
@@ -306,6 +357,9 @@ int simd_lanes() {
 
 namespace generic {
 constexpr int kW = 1;
+inline int compress(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
+  return compress_scalar<kW>(src, bits, dst);
+}
 typedef double vd __attribute__((vector_size(8)));
 typedef long long vm __attribute__((vector_size(8)));
 inline vd bcast(double x) {

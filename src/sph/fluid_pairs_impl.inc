@@ -1,7 +1,8 @@
 // Body of the SIMD pair passes (fluid_pairs.hpp), included by fluid_pairs.cpp once per
 // instruction set inside its own namespace, after it defined: kW (lanes), vd (kW doubles), vm
 // (the comparison mask type), bcast, vsqrt, gather_xyz, gather_all, scatter_sub, lane_bits
-// (bit l set for the lanes l of a comparison mask that are true).
+// (bit l set for the lanes l of a comparison mask that are true), compress (compress_scalar's
+// contract).
 // Not a header: no include guard on purpose.
 
 inline vd vmax0(vd v) {
@@ -97,6 +98,9 @@ inline void for_chunks(const Rows& R, int s, Fn&& fn) {
 
 // As for_chunks, over the live entries only (Rows::live: the pairs within the support at the
 // density pass), in row order, kW at a time, the last chunk padded; all entries without them.
+// The live entries are compacted branch-free (compress) a batch of mask bytes at a time, and the
+// full chunks handed out after each batch (the rest carried over): the same chunks as one
+// compaction of the whole row.
 template <class Fn>
 inline void for_live_chunks(const Rows& R, int s, Fn&& fn) {
   if (R.live == nullptr) {
@@ -108,21 +112,30 @@ inline void for_live_chunks(const Rows& R, int s, Fn&& fn) {
   if (b == e) return;
   const std::uint8_t* mask = R.live + R.live_chunk[s];
   const std::uint32_t* ent = R.entries + o;
-  std::uint32_t codes[kW];
+  constexpr int kBatch = 8;  // mask bytes per batch
+  // carried (< kW) + kBatch chunks + kW written past the last live entry
+  alignas(64) std::uint32_t codes[(kBatch + 2) * kW];
   int m = 0;
   const std::int64_t j0 = b / kW, j1 = (e + kW - 1) / kW;
-  for (std::int64_t j = j0; j < j1; ++j) {
-    unsigned bits = mask[j];
-    if (j == j0) bits &= ~0u << (b - j * kW);
-    if (j == j1 - 1 && e - j * kW < kW) bits &= (1u << (e - j * kW)) - 1;
-    while (bits != 0) {
-      codes[m++] = ent[j * kW + __builtin_ctz(bits)];
-      bits &= bits - 1;
-      if (m == kW) {
-        fn(static_cast<const std::uint32_t*>(codes));
-        m = 0;
+  for (std::int64_t j = j0; j < j1;) {
+    const std::int64_t jb = j + kBatch < j1 ? j + kBatch : j1;
+    for (; j < jb; ++j) {
+      unsigned bits = mask[j];
+      if (j == j0) bits &= ~0u << (b - j * kW);
+      const std::uint32_t* src = ent + j * kW;
+      std::uint32_t last[kW];  // the row's last, partial chunk: not read past the row
+      if (j == j1 - 1 && e - j * kW < kW) {
+        const int n = static_cast<int>(e - j * kW);
+        bits &= (1u << n) - 1;
+        for (int l = 0; l < kW; ++l) last[l] = l < n ? src[l] : 0u;
+        src = last;
       }
+      m += compress(src, bits, codes + m);
     }
+    int k = 0;
+    for (; k + kW <= m; k += kW) fn(static_cast<const std::uint32_t*>(codes + k));
+    for (int l = 0; l < m - k; ++l) codes[l] = codes[k + l];
+    m -= k;
   }
   if (m > 0) {
     std::uint32_t tail[kW];
