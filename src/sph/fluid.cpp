@@ -199,7 +199,8 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
     sbc.floor = sphere_bc_.floor;
     sbc.beta_max = sphere_bc_.beta_max;
     sbc.rigid = sphere_bc_.rigid;
-    tq_simd_.assign(static_cast<std::size_t>(fluid_detail::max_threads()) * 3 * nbody, 0.0);
+    // per thread: a scratch row, then 4 doubles per sphere (fluid_pairs::sphere_rows)
+    tq_simd_.assign(static_cast<std::size_t>(fluid_detail::max_threads()) * 4 * (nbody + 1), 0.0);
   }
   acc.resize(n);
   const sph_terms::ViscousCoefficients vc =
@@ -216,22 +217,28 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
     wf_[2 * t] = wf_[2 * t + 1] = Vec3::Zero();
     Vec3* torq = tq_.data() + static_cast<std::size_t>(t) * nbody;
     if (grouped) {
-      fluid_pairs::Rows part = rows;
-      part.ends = group_end(kFluidFluid);
-      fluid_pairs::force_rows(part, kc_, vc.a, vc.b, lo, hi, b);
-      part.begins = group_end(kFluidFluid);
-      part.ends = group_end(kFluidWall);
       double wall[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-      fluid_pairs::wall_rows(part, kc_, vc.a, vc.b, type_.data(), wbc, lo, hi, b, wall);
-      if (nbody > 0) {  // without spheres the last two groups are empty
-        double* tq = tq_simd_.data() + static_cast<std::size_t>(t) * 3 * nbody;
-        part.begins = group_end(kFluidWall);
-        part.ends = group_end(kFluidSphere);
-        fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, lo, hi, b, tq);
-        part.begins = group_end(kFluidSphere);
-        part.ends = group_end(kRigidRigid);
-        fluid_pairs::rigid_rows(part, kc_, vc.a, vc.b, type_.data(), body_off_.data(), lo, hi, b,
-                                wall, tq);
+      double* tq = tq_simd_.data() + static_cast<std::size_t>(t) * 4 * (nbody + 1) + 4;
+      // the passes of each group block by block of rows, so that a block's entries and most of
+      // its neighbours' data are still in cache for the next group's pass
+      constexpr int kBlock = 128;
+      for (int b0 = lo; b0 < hi; b0 += kBlock) {
+        const int b1 = std::min(hi, b0 + kBlock);
+        fluid_pairs::Rows part = rows;
+        part.ends = group_end(kFluidFluid);
+        fluid_pairs::force_rows(part, kc_, vc.a, vc.b, b0, b1, b);
+        part.begins = group_end(kFluidFluid);
+        part.ends = group_end(kFluidWall);
+        fluid_pairs::wall_rows(part, kc_, vc.a, vc.b, type_.data(), wbc, b0, b1, b, wall);
+        if (nbody > 0) {  // without spheres the last two groups are empty
+          part.begins = group_end(kFluidWall);
+          part.ends = group_end(kFluidSphere);
+          fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, b0, b1, b, tq);
+          part.begins = group_end(kFluidSphere);
+          part.ends = group_end(kRigidRigid);
+          fluid_pairs::rigid_rows(part, kc_, vc.a, vc.b, type_.data(), body_off_.data(), b0, b1, b,
+                                  wall, tq);
+        }
       }
       wf_[2 * t] += Vec3(wall[0], wall[1], wall[2]);
       wf_[2 * t + 1] += Vec3(wall[3], wall[4], wall[5]);
@@ -273,7 +280,8 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       for (std::size_t k = 0; k < nbody; ++k) {
         s.body_torque[k] += tq_[static_cast<std::size_t>(u) * nbody + k];
         if (grouped) {
-          const double* d = tq_simd_.data() + (static_cast<std::size_t>(u) * nbody + k) * 3;
+          const double* d =
+              tq_simd_.data() + (static_cast<std::size_t>(u) * (nbody + 1) + k + 1) * 4;
           s.body_torque[k] += Vec3(d[0], d[1], d[2]);
         }
       }

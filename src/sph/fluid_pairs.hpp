@@ -80,7 +80,8 @@ void wall_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
 // 8 doubles per sphere k, (V, a, W, 0); `offset` 4 per slot, x_c - X of a boundary particle
 // c from its sphere's centre (minimum image; other slots unread). The fluid particle from the
 // centre is taken as x_f - X = r_fc + offset_c. The torque on sphere k is added to
-// torque[3 k + 0..2].
+// torque[4 k + 0..2]; torque[4 k + 3] and the 4 doubles before torque[0] are scratch (lanes
+// without a sphere write there, by whole 4-double rows as scatter_sub).
 struct SphereBc {
   const double* body = nullptr;
   const double* offset = nullptr;
@@ -95,7 +96,8 @@ void sphere_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
 // sphere and a wall; the rows' parts taken hold only such pairs): the plain pair force of
 // force_rows with each particle's own P and d (MCF's pp_interact_cc / cw), f on s and -f on t as
 // there; a wall particle's side takes its particle's force (wall[3 side + k]), a sphere the
-// torque o x (its particle's force) about its centre, o = offset of the particle (SphereBc).
+// torque o x (its particle's force) about its centre, o = offset of the particle (SphereBc);
+// the torque layout of sphere_rows.
 void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                 const std::int32_t* kind, const double* offset, int s_begin, int s_end,
                 double* buf4, double wall[6], double* torque);

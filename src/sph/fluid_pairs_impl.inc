@@ -271,15 +271,12 @@ struct WallSums {
   }
 };
 
-// torque[3 k_l + 0..2] -= (qx, qy, qz)[l] for the lanes with k_l >= 0.
+// torque[4 k_l + 0..2] -= (qx, qy, qz)[l], lane by lane, by scatter_sub; the lanes without a
+// sphere (k_l = -1) write to the scratch row before torque[0].
 inline void torque_sub(double* torque, const int k[kW], vd qx, vd qy, vd qz) {
-  for (int l = 0; l < kW; ++l) {
-    if (k[l] < 0) continue;
-    double* tk = torque + 3 * static_cast<std::ptrdiff_t>(k[l]);
-    tk[0] -= qx[l];
-    tk[1] -= qy[l];
-    tk[2] -= qz[l];
-  }
+  double* dst[kW];
+  for (int l = 0; l < kW; ++l) dst[l] = torque + 4 * static_cast<std::ptrdiff_t>(k[l]);
+  scatter_sub(dst, qx, qy, qz);
 }
 
 template <KernelKind K>
@@ -465,7 +462,7 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
     });
     add_row(buf4, s, sx, sy, sz);
     if (!fluid_row) {
-      double* tk = torque + 3 * static_cast<std::ptrdiff_t>(ks);
+      double* tk = torque + 4 * static_cast<std::ptrdiff_t>(ks);
       tk[0] += hsum(tx);
       tk[1] += hsum(ty);
       tk[2] += hsum(tz);
@@ -526,7 +523,7 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       wall[3 * ks + 1] += hsum(sy);
       wall[3 * ks + 2] += hsum(sz);
     } else {  // a sphere's: the torque of the row's sum about its centre, o_s x f
-      double* tk = torque + 3 * static_cast<std::ptrdiff_t>(ks - 2);
+      double* tk = torque + 4 * static_cast<std::ptrdiff_t>(ks - 2);
       tk[0] += hsum(soy * sz - soz * sy);
       tk[1] += hsum(soz * sx - sox * sz);
       tk[2] += hsum(sox * sy - soy * sx);
