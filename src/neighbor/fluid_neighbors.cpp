@@ -151,16 +151,69 @@ __attribute__((target("avx2,popcnt"))) std::uint32_t* scan_avx2(const Scan& p, d
   }
   return scan_scalar(p, xi, yi, zi, t, k1, out);
 }
-const bool kScanAvx2 = [] {
+// GCC 12's AVX-512 intrinsics pass an intentionally undefined source that -Wmaybe-uninitialized
+// reports as used (a false positive), silenced for this function.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// 8 candidates at a time with AVX-512: the image by masked add/subtract of L (the same values as
+// d - n L for n in {-1, 0, 1}), r^2 by the rounding-mode forms of multiply and add (which the
+// compiler does not contract into FMA), the entries compressed by mask: the same list.
+__attribute__((target("avx512f,avx512vl,popcnt"))) std::uint32_t* scan_avx512(
+    const Scan& p, double xi, double yi, double zi, int k0, int k1, std::uint32_t* out) {
+  const __m512d X = _mm512_set1_pd(xi), Y = _mm512_set1_pd(yi), Z = _mm512_set1_pd(zi);
+  const __m512d rc2 = _mm512_set1_pd(p.rc2);
+  __m512d hi[3], lo[3], len[3];
+  for (int k = 0; k < 3; ++k) {
+    hi[k] = _mm512_set1_pd(p.half[k]);
+    lo[k] = _mm512_set1_pd(-p.half[k]);
+    len[k] = _mm512_set1_pd(p.len[k]);
+  }
+  const __m512i one = _mm512_set1_epi64(1), step = _mm512_set1_epi64(8);
+  __m512i slot = _mm512_add_epi64(_mm512_set1_epi64(k0), _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7));
+  constexpr int kRound = _MM_FROUND_CUR_DIRECTION;
+  int t = k0;
+  for (; t + 8 <= k1; t += 8) {
+    __m512d d[3] = {_mm512_sub_pd(X, _mm512_loadu_pd(p.sx + t)),
+                    _mm512_sub_pd(Y, _mm512_loadu_pd(p.sy + t)),
+                    _mm512_sub_pd(Z, _mm512_loadu_pd(p.sz + t))};
+    __m512i code = _mm512_setzero_si512();
+    for (int k = 0; k < 3; ++k) {
+      const __mmask8 g = _mm512_cmp_pd_mask(d[k], hi[k], _CMP_GT_OQ);
+      const __mmask8 l = _mm512_cmp_pd_mask(d[k], lo[k], _CMP_LT_OQ);
+      d[k] = _mm512_mask_sub_pd(d[k], g, d[k], len[k]);
+      d[k] = _mm512_mask_add_pd(d[k], l, d[k], len[k]);
+      // n + 1 = 1 + [g] - [l]
+      const __m512i n1 =
+          _mm512_mask_sub_epi64(_mm512_mask_add_epi64(one, g, one, one), l, one, one);
+      code = _mm512_or_si512(code, _mm512_slli_epi64(n1, 2 * k));
+    }
+    const __m512d r2 =
+        _mm512_add_round_pd(_mm512_add_round_pd(_mm512_mul_round_pd(d[0], d[0], kRound),
+                                                _mm512_mul_round_pd(d[1], d[1], kRound), kRound),
+                            _mm512_mul_round_pd(d[2], d[2], kRound), kRound);
+    const __mmask8 in = _mm512_cmp_pd_mask(r2, rc2, _CMP_LT_OQ);
+    const __m512i e = _mm512_or_si512(slot, _mm512_slli_epi64(code, FluidNeighbors::kSlotBits));
+    const __m256i e32 = _mm512_cvtepi64_epi32(e);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm256_maskz_compress_epi32(in, e32));
+    out += __builtin_popcount(static_cast<unsigned>(in));
+    slot = _mm512_add_epi64(slot, step);
+  }
+  return scan_avx2(p, xi, yi, zi, t, k1, out);
+}
+#pragma GCC diagnostic pop
+const int kScanWidth = [] {
   __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") != 0;
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return 8;
+  return __builtin_cpu_supports("avx2") ? 4 : 1;
 }();
 #endif
 
 std::uint32_t* scan(const Scan& p, double xi, double yi, double zi, int k0, int k1,
                     std::uint32_t* out) {
 #if defined(__GNUC__) && defined(__x86_64__)
-  if (kScanAvx2) return scan_avx2(p, xi, yi, zi, k0, k1, out);
+  if (kScanWidth == 8) return scan_avx512(p, xi, yi, zi, k0, k1, out);
+  if (kScanWidth == 4) return scan_avx2(p, xi, yi, zi, k0, k1, out);
 #endif
   return scan_scalar(p, xi, yi, zi, k0, k1, out);
 }
@@ -466,27 +519,39 @@ void FluidNeighbors::group_rows(int n_groups, const RowGrouper& group,
 #pragma omp parallel
   {
     std::vector<std::uint8_t> g;
-    std::vector<std::uint32_t> row;
-    std::vector<std::int64_t> at(ng);
+    std::vector<std::uint32_t> out;
 #pragma omp for schedule(static)
     for (std::int64_t s = 0; s < n; ++s) {
       const std::int64_t b = offsets_[s], m = offsets_[s + 1] - b;
       std::uint32_t* e = entries_.data() + b;
       g.resize(static_cast<std::size_t>(m));
-      row.assign(e, e + m);
-      group(static_cast<std::int32_t>(s), row.data(), m, g.data());
-      // counting sort by group, stable
-      std::fill(at.begin(), at.end(), 0);
-      for (std::int64_t k = 0; k < m; ++k) ++at[g[static_cast<std::size_t>(k)]];
-      std::int64_t sum = 0;
-      for (std::size_t u = 0; u < ng; ++u) {
-        const std::int64_t c = at[u];
-        at[u] = sum;
-        sum += c;
-        ends[u * order_.size() + static_cast<std::size_t>(s)] = b + sum;
+      group(static_cast<std::int32_t>(s), e, m, g.data());
+      // the groups present (most rows hold two or three)
+      std::uint32_t present = 0;
+      for (std::int64_t k = 0; k < m; ++k) present |= 1u << g[static_cast<std::size_t>(k)];
+      std::int64_t end = b;
+      if ((present & (present - 1)) == 0) {  // one group (or none): the row as it stands
+        for (std::size_t u = 0; u < ng; ++u) {
+          if ((present >> u) & 1u) end = b + m;
+          ends[u * order_.size() + static_cast<std::size_t>(s)] = end;
+        }
+        continue;
       }
-      for (std::int64_t k = 0; k < m; ++k)
-        e[at[g[static_cast<std::size_t>(k)]]++] = row[static_cast<std::size_t>(k)];
+      // stable: one branch-free compaction per group present, in group order (each entry is
+      // stored at the group's next position, which advances only for the group's entries; the
+      // other stores are overwritten later or land in the spare last element)
+      out.resize(static_cast<std::size_t>(m) + 1);
+      std::int64_t pos = 0;
+      for (std::size_t u = 0; u < ng; ++u) {
+        if ((present >> u) & 1u) {
+          for (std::int64_t k = 0; k < m; ++k) {
+            out[static_cast<std::size_t>(pos)] = e[k];
+            pos += g[static_cast<std::size_t>(k)] == u ? 1 : 0;
+          }
+        }
+        ends[u * order_.size() + static_cast<std::size_t>(s)] = b + pos;
+      }
+      std::copy(out.begin(), out.begin() + m, e);
     }
   }
 }

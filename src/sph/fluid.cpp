@@ -91,8 +91,15 @@ bool SphFluid<Kernel>::densities(FluidState& s) {
     nb_.group_rows(
         kPairGroups,
         [this](std::int32_t q, const std::uint32_t* e, std::int64_t m, std::uint8_t* g) {
-          for (std::int64_t k = 0; k < m; ++k)
-            g[k] = static_cast<std::uint8_t>(pair_group(q, FluidNeighbors::slot(e[k])));
+          // pair_group without branches: a table by the two particles' classes (fluid, wall,
+          // sphere), pairs within one body apart
+          const PairGroupTable lut = pair_group_table(type_[q]);
+          const std::int32_t a = type_[q];
+          for (std::int64_t k = 0; k < m; ++k) {
+            const std::int32_t c = type_[FluidNeighbors::slot(e[k])];
+            const int cls = static_cast<int>(c >= 0) + static_cast<int>(c >= 2);
+            g[k] = (a == c && a >= 0) ? std::uint8_t{kOneBody} : lut.group[cls];
+          }
         },
         group_end_);
     grouped_type_ = type_;
