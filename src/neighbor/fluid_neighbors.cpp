@@ -153,9 +153,11 @@ __attribute__((target("avx2,popcnt"))) std::uint32_t* scan_avx2(const Scan& p, d
 }
 // GCC 12's AVX-512 intrinsics pass an intentionally undefined source that -Wmaybe-uninitialized
 // reports as used (a false positive), silenced for this function.
+#if !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 // 8 candidates at a time with AVX-512: the image by masked add/subtract of L (the same values as
 // d - n L for n in {-1, 0, 1}), r^2 by the rounding-mode forms of multiply and add (which the
 // compiler does not contract into FMA), the entries compressed by mask: the same list.
@@ -201,7 +203,9 @@ __attribute__((target("avx512f,avx512vl,popcnt"))) std::uint32_t* scan_avx512(
   }
   return scan_avx2(p, xi, yi, zi, t, k1, out);
 }
+#if !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 const int kScanWidth = [] {
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return 8;
