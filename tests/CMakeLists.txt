@@ -43,6 +43,15 @@ foreach(src ${SPHLUB_TEST_SOURCES})
   endif()
 endforeach()
 
+# The SPH tests again with the narrower SIMD passes and list scans (SPHLUB_FLUID_SIMD=4: AVX2,
+# =2: SSE2 passes and the scalar scan; the default takes the widest the CPU has, AVX-512 where
+# present), each against the same brute-force oracles and scalar loop.
+foreach(isa 4 2)
+  add_test(NAME test_sph_simd${isa} COMMAND test_sph)
+  set_tests_properties(test_sph_simd${isa} PROPERTIES LABELS unit TIMEOUT 600
+    ENVIRONMENT "OMP_NUM_THREADS=1;SPHLUB_FLUID_SIMD=${isa}")
+endforeach()
+
 # The user-facing LAMMPS cross-check of README ("Cross-checking a configuration with LAMMPS"),
 # run end to end when LAMMPS's `lmp` is installed.
 find_program(SPHLUB_LMP lmp)

@@ -17,6 +17,7 @@
 #include "neighbor/verlet_list.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -206,10 +207,17 @@ __attribute__((target("avx512f,avx512vl,popcnt"))) std::uint32_t* scan_avx512(
 #if !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
+// The widest the CPU has; SPHLUB_FLUID_SIMD=4 caps it at AVX2, =2 or 0 takes the scalar scan
+// (as the fluid's pair passes, sph/fluid_pairs.cpp; the list is the same in every case).
 const int kScanWidth = [] {
+  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
+  const int want = env != nullptr ? std::atoi(env) : 8;
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) return 8;
-  return __builtin_cpu_supports("avx2") ? 4 : 1;
+  const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (want == 0 || want == 2 || !avx2) return 1;
+  if (want == 4 || !__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl"))
+    return 4;
+  return 8;
 }();
 #endif
 

@@ -1,14 +1,17 @@
 // SIMD pair passes of the SPH fluid (fluid_pairs.hpp). The pass bodies (fluid_pairs_impl.inc) are
-// compiled twice: with the baseline instruction set (SSE2 on x86-64: 2 lanes) and, in a region
-// with `#pragma GCC target("avx2,fma")` (clang: the same target attribute on each function), with
-// 4 lanes; the AVX2 copy is used when the CPU has
-// both. GCC contracts a*b+c into FMA where the target has it, so the two copies round
-// differently (both within round-off of the formulas); the choice is fixed per process, so
-// results repeat bit for bit run to run, and all thread counts use the same arithmetic.
+// compiled three times: with the baseline instruction set (SSE2 on x86-64: 2 lanes), and in
+// regions with `#pragma GCC target("avx2,fma")` (4 lanes) and
+// `target("avx512f,avx512dq,avx512vl,...")` (8 lanes; clang: the same target attribute on each
+// function). The widest the CPU has is used (SPHLUB_FLUID_SIMD=4 or 2 caps it). GCC contracts
+// a*b+c into FMA where the target has it, and the lane count sets the order of the row sums, so
+// the copies round differently (all within round-off of the formulas); the choice is fixed per
+// process, so results repeat bit for bit run to run, and all thread counts use the same
+// arithmetic.
 //
 // Gathers: a neighbour's packed data are two aligned 32-byte rows (y, p/d^2) and (v, 1/d); the
 // image shift row (shift, 0) is subtracted from the first, and the kW rows are transposed into
-// per-quantity vectors (AVX2: unpack + 128-bit permutes; SSE2: unpack of 16-byte halves).
+// per-quantity vectors (AVX-512: rows paired in 512-bit registers, unpack + two-source permutes;
+// AVX2: unpack + 128-bit permutes; SSE2: unpack of 16-byte halves).
 #include "sph/fluid_pairs.hpp"
 
 #include <cmath>

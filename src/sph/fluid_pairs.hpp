@@ -1,8 +1,8 @@
 // The fluid's pair passes over the cell-sorted CSR half list (neighbor/fluid_neighbors.hpp), in
 // explicit SIMD for the two built-in kernels (fluid_pairs.cpp): W pairs of one row at a time
-// (W = 2 with SSE2, 4 with AVX2, picked once at run time from the CPU), the neighbours' data
-// gathered as whole 32-byte rows and transposed. Used by SphFluid (fluid.hpp); other kernels and
-// the wall pairs take the scalar path there.
+// (W = 2 with SSE2, 4 with AVX2, 8 with AVX-512, the widest the CPU has, picked once at run
+// time), the neighbours' data gathered as whole 32-byte rows and transposed. Used by SphFluid
+// (fluid.hpp); other kernels take the scalar path there.
 //
 // Packed particle data, 8 doubles per slot s (slot order of FluidNeighbors), 64-byte aligned:
 //   pk[8 s + 0..2] = position y,  [3] = p/d^2,  [4..6] = velocity,  [7] = 1/d.
@@ -102,8 +102,8 @@ void rigid_rows(const Rows& rows, const KernelCoeffs& k, double a, double b,
                 const std::int32_t* kind, const double* offset, int s_begin, int s_end,
                 double* buf4, double wall[6], double* torque);
 
-// SIMD width in use (2 or 4; 1 without x86 SIMD). SPHLUB_FLUID_SIMD=2 in the environment
-// forces the SSE2 path (read once).
+// SIMD width in use (2, 4 or 8; 1 without x86 SIMD). SPHLUB_FLUID_SIMD=4 in the environment
+// caps it at AVX2, =2 forces SSE2 (read once, at start-up).
 int simd_lanes();
 
 }  // namespace sphlub::fluid_pairs
