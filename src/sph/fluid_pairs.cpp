@@ -63,21 +63,30 @@ inline vd vsqrt(vd v) {
 inline unsigned lane_bits(vm m) {
   return static_cast<unsigned>(_mm_movemask_pd(reinterpret_cast<__m128d>(m)));
 }
+// kShift = false: the shifts are zero and not read.
+template <bool kShift = true>
+inline __m128d sub2(const double* p, const double* sh) {
+  if constexpr (kShift) return _mm_sub_pd(_mm_loadu_pd(p), _mm_loadu_pd(sh));
+  return _mm_loadu_pd(p);
+}
+template <bool kShift = true>
+inline __m128d sub1(const double* p, const double* sh) {
+  if constexpr (kShift) return _mm_sub_sd(_mm_load_sd(p), _mm_load_sd(sh));
+  return _mm_load_sd(p);
+}
+template <bool kShift = true>
 inline void gather_xyz(const double* const p[2], const double* const sh[2], vd& X, vd& Y, vd& Z) {
-  const __m128d a0 = _mm_sub_pd(_mm_loadu_pd(p[0]), _mm_loadu_pd(sh[0]));
-  const __m128d a1 = _mm_sub_pd(_mm_loadu_pd(p[1]), _mm_loadu_pd(sh[1]));
-  const __m128d b0 = _mm_sub_sd(_mm_load_sd(p[0] + 2), _mm_load_sd(sh[0] + 2));
-  const __m128d b1 = _mm_sub_sd(_mm_load_sd(p[1] + 2), _mm_load_sd(sh[1] + 2));
+  const __m128d a0 = sub2<kShift>(p[0], sh[0]), a1 = sub2<kShift>(p[1], sh[1]);
+  const __m128d b0 = sub1<kShift>(p[0] + 2, sh[0] + 2), b1 = sub1<kShift>(p[1] + 2, sh[1] + 2);
   X = _mm_unpacklo_pd(a0, a1);
   Y = _mm_unpackhi_pd(a0, a1);
   Z = _mm_unpacklo_pd(b0, b1);
 }
+template <bool kShift = true>
 inline void gather_all(const double* const p[2], const double* const sh[2], vd& X, vd& Y, vd& Z,
                        vd& P, vd& VX, vd& VY, vd& VZ, vd& ID) {
-  const __m128d a0 = _mm_sub_pd(_mm_loadu_pd(p[0]), _mm_loadu_pd(sh[0]));
-  const __m128d a1 = _mm_sub_pd(_mm_loadu_pd(p[1]), _mm_loadu_pd(sh[1]));
-  const __m128d b0 = _mm_sub_pd(_mm_loadu_pd(p[0] + 2), _mm_loadu_pd(sh[0] + 2));
-  const __m128d b1 = _mm_sub_pd(_mm_loadu_pd(p[1] + 2), _mm_loadu_pd(sh[1] + 2));
+  const __m128d a0 = sub2<kShift>(p[0], sh[0]), a1 = sub2<kShift>(p[1], sh[1]);
+  const __m128d b0 = sub2<kShift>(p[0] + 2, sh[0] + 2), b1 = sub2<kShift>(p[1] + 2, sh[1] + 2);
   const __m128d c0 = _mm_loadu_pd(p[0] + 4), c1 = _mm_loadu_pd(p[1] + 4);
   const __m128d d0 = _mm_loadu_pd(p[0] + 6), d1 = _mm_loadu_pd(p[1] + 6);
   X = _mm_unpacklo_pd(a0, a1);
@@ -159,21 +168,26 @@ inline void transpose4(__m256d r0, __m256d r1, __m256d r2, __m256d r3, vd& c0, v
   c2 = _mm256_permute2f128_pd(t0, t2, 0x31);
   c3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
+template <bool kShift = true>  // false: the shifts are zero and not read
 inline __m256d row(const double* p, const double* sh) {
-  return _mm256_sub_pd(_mm256_loadu_pd(p), _mm256_loadu_pd(sh));
+  if constexpr (kShift) return _mm256_sub_pd(_mm256_loadu_pd(p), _mm256_loadu_pd(sh));
+  return _mm256_loadu_pd(p);
 }
+template <bool kShift = true>
 inline void gather_xyz(const double* const p[4], const double* const sh[4], vd& X, vd& Y, vd& Z) {
-  const __m256d r0 = row(p[0], sh[0]), r1 = row(p[1], sh[1]), r2 = row(p[2], sh[2]),
-                r3 = row(p[3], sh[3]);
+  const __m256d r0 = row<kShift>(p[0], sh[0]), r1 = row<kShift>(p[1], sh[1]),
+                r2 = row<kShift>(p[2], sh[2]), r3 = row<kShift>(p[3], sh[3]);
   const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
   X = _mm256_permute2f128_pd(t0, t2, 0x20);
   Y = _mm256_permute2f128_pd(t1, t3, 0x20);
   Z = _mm256_permute2f128_pd(t0, t2, 0x31);
 }
+template <bool kShift = true>
 inline void gather_all(const double* const p[4], const double* const sh[4], vd& X, vd& Y, vd& Z,
                        vd& P, vd& VX, vd& VY, vd& VZ, vd& ID) {
-  transpose4(row(p[0], sh[0]), row(p[1], sh[1]), row(p[2], sh[2]), row(p[3], sh[3]), X, Y, Z, P);
+  transpose4(row<kShift>(p[0], sh[0]), row<kShift>(p[1], sh[1]), row<kShift>(p[2], sh[2]),
+             row<kShift>(p[3], sh[3]), X, Y, Z, P);
   transpose4(_mm256_loadu_pd(p[0] + 4), _mm256_loadu_pd(p[1] + 4), _mm256_loadu_pd(p[2] + 4),
              _mm256_loadu_pd(p[3] + 4), VX, VY, VZ, ID);
 }
@@ -243,23 +257,27 @@ inline void transpose8x4(__m512d z0, __m512d z1, __m512d z2, __m512d z3, vd& c0,
 inline __m512d pair_rows(__m256d a, __m256d b) {  // [a | b]
   return _mm512_insertf64x4(_mm512_castpd256_pd512(a), b, 1);
 }
+template <bool kShift = true>  // false: the shifts are zero and not read
 inline __m256d row(const double* p, const double* sh) {
-  return _mm256_sub_pd(_mm256_loadu_pd(p), _mm256_loadu_pd(sh));
+  if constexpr (kShift) return _mm256_sub_pd(_mm256_loadu_pd(p), _mm256_loadu_pd(sh));
+  return _mm256_loadu_pd(p);
 }
+template <bool kShift = true>
 inline void gather4(const double* const p[8], const double* const sh[8], vd& c0, vd& c1, vd& c2,
                     vd& c3) {
-  transpose8x4(pair_rows(row(p[0], sh[0]), row(p[4], sh[4])),
-               pair_rows(row(p[1], sh[1]), row(p[5], sh[5])),
-               pair_rows(row(p[2], sh[2]), row(p[6], sh[6])),
-               pair_rows(row(p[3], sh[3]), row(p[7], sh[7])), c0, c1, c2, c3);
+  const auto r = [&](int l) { return row<kShift>(p[l], sh[l]); };
+  transpose8x4(pair_rows(r(0), r(4)), pair_rows(r(1), r(5)), pair_rows(r(2), r(6)),
+               pair_rows(r(3), r(7)), c0, c1, c2, c3);
 }
+template <bool kShift = true>
 inline void gather_xyz(const double* const p[8], const double* const sh[8], vd& X, vd& Y, vd& Z) {
   vd unused;
-  gather4(p, sh, X, Y, Z, unused);
+  gather4<kShift>(p, sh, X, Y, Z, unused);
 }
+template <bool kShift = true>
 inline void gather_all(const double* const p[8], const double* const sh[8], vd& X, vd& Y, vd& Z,
                        vd& P, vd& VX, vd& VY, vd& VZ, vd& ID) {
-  gather4(p, sh, X, Y, Z, P);
+  gather4<kShift>(p, sh, X, Y, Z, P);
   const auto hi = [&](int l) { return _mm256_loadu_pd(p[l] + 4); };
   transpose8x4(pair_rows(hi(0), hi(4)), pair_rows(hi(1), hi(5)), pair_rows(hi(2), hi(6)),
                pair_rows(hi(3), hi(7)), VX, VY, VZ, ID);
@@ -374,14 +392,21 @@ inline vd vsqrt(vd v) {
 inline unsigned lane_bits(vm m) {
   return m[0] != 0 ? 1u : 0u;
 }
+template <bool kShift = true>  // false: the shift is zero and not read
 inline void gather_xyz(const double* const p[1], const double* const sh[1], vd& X, vd& Y, vd& Z) {
-  X = vd{p[0][0] - sh[0][0]};
-  Y = vd{p[0][1] - sh[0][1]};
-  Z = vd{p[0][2] - sh[0][2]};
+  X = vd{p[0][0]};
+  Y = vd{p[0][1]};
+  Z = vd{p[0][2]};
+  if constexpr (kShift) {
+    X -= sh[0][0];
+    Y -= sh[0][1];
+    Z -= sh[0][2];
+  }
 }
+template <bool kShift = true>
 inline void gather_all(const double* const p[1], const double* const sh[1], vd& X, vd& Y, vd& Z,
                        vd& P, vd& VX, vd& VY, vd& VZ, vd& ID) {
-  gather_xyz(p, sh, X, Y, Z);
+  gather_xyz<kShift>(p, sh, X, Y, Z);
   P = vd{p[0][3]};
   VX = vd{p[0][4]};
   VY = vd{p[0][5]};

@@ -244,11 +244,6 @@ inline Neighbours neighbours(const std::uint32_t* codes, const Rows& R, const Ro
   return n;
 }
 
-// The zero image shift for each lane: offsets and spheres are gathered as they stand.
-inline void no_shift(const Rows& R, const double* zsh[kW]) {
-  for (int l = 0; l < kW; ++l) zsh[l] = R.shifts + 4 * FluidNeighbors::kNoShiftCode;
-}
-
 // The walls' forces of a pass, lane by lane until flushed: -f on side 0 where m0, side 1 where m1.
 struct WallSums {
   vd x[2] = {{}, {}}, y[2] = {{}, {}}, z[2] = {{}, {}};
@@ -355,8 +350,6 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                    const std::int32_t* kind, const SphereBc& bc, int s_begin, int s_end,
                    double* buf4, double* torque) {
   const vd zero = {}, one = bcast(1.0), fl = bcast(bc.floor), bm1 = bcast(bc.beta_max - 1.0);
-  const double* zsh[kW];
-  no_shift(R, zsh);
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
     const RowParticle i = row_particle(R, s);
@@ -388,8 +381,8 @@ void sphere_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
           bp[l] = bc.body + 8 * static_cast<std::ptrdiff_t>(kl[l] >= 0 ? kl[l] : 0);
         }
         vd unused;
-        gather_xyz(op, zsh, ox, oy, oz);
-        gather_all(bp, zsh, bvx, bvy, bvz, ba, bwx, bwy, bwz, unused);
+        gather_xyz<false>(op, nullptr, ox, oy, oz);
+        gather_all<false>(bp, nullptr, bvx, bvy, bvz, ba, bwx, bwy, bwz, unused);
       }
       const vd sg = fluid_row ? one : -one;  // r_fc = sg (y_s - y_t)
       const vd rx = sg * g.dx, ry = sg * g.dy, rz = sg * g.dz;
@@ -478,8 +471,6 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
                   const std::int32_t* kind, const double* offset, int s_begin, int s_end,
                   double* buf4, double wall[6], double* torque) {
   const vd zero = {};
-  const double* zsh[kW];
-  no_shift(R, zsh);
   WallSums ws;
   for (int s = s_begin; s < s_end; ++s) {
     if (row_begin(R, s) == row_end(R, s)) continue;
@@ -513,7 +504,7 @@ void rigid_rows_t(const Rows& R, const KernelCoeffs& kc, double a, double b,
       ws.take(side0 > zero, side1 > zero, f);
       if (any_sphere) {
         vd ox, oy, oz;
-        gather_xyz(op, zsh, ox, oy, oz);
+        gather_xyz<false>(op, nullptr, ox, oy, oz);
         torque_sub(torque, kt, oy * f.z - oz * f.y, oz * f.x - ox * f.z, ox * f.y - oy * f.x);
       }
     });
