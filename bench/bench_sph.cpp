@@ -12,7 +12,8 @@
 // r_c + skin) per second (one visit per pass); bytes_per_particle = positions, velocities,
 // accelerations, d, p (capacities) plus SphFluid::memory_bytes() (list, packed data, per-thread
 // buffers), over N. N = 1e6 runs a few iterations only. Speed is reported, never asserted.
-// SPHLUB_FLUID_SIMD=2 forces the SSE2 pair passes (default: AVX2 where the CPU has it).
+// SPHLUB_FLUID_SIMD=4 caps the pair passes at AVX2, =2 at SSE2 (default: the widest the CPU has,
+// AVX-512 where present); the simd_lanes counter says which ran.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
