@@ -13,11 +13,11 @@
 // candidate is written and the cursor advances on a hit only (no branch on the distance test).
 #include "neighbor/fluid_neighbors.hpp"
 
+#include "core/simd.hpp"
 #include "neighbor/box_check.hpp"
 #include "neighbor/verlet_list.hpp"
 
 #include <algorithm>
-#include <cstdlib>
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -88,23 +88,6 @@ std::uint32_t* scan_scalar(const Scan& p, double xi, double yi, double zi, int k
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-// Byte shuffles that move the 32-bit lanes set in a 4-bit mask to the front, in order.
-struct CompressTable {
-  alignas(16) std::uint8_t b[16][16];
-  CompressTable() {
-    for (int m = 0; m < 16; ++m) {
-      int w = 0;
-      for (int l = 0; l < 4; ++l)
-        if ((m >> l) & 1) {
-          for (int k = 0; k < 4; ++k) b[m][4 * w + k] = static_cast<std::uint8_t>(4 * l + k);
-          ++w;
-        }
-      for (int k = 4 * w; k < 16; ++k) b[m][k] = 0x80;
-    }
-  }
-};
-const CompressTable kCompress;
-
 // The same, 4 candidates at a time with AVX2 (no FMA: the same roundings as scan_scalar, so the
 // same list on every CPU): the entries made in 64-bit lanes, packed to 32 bits, the accepted
 // ones moved to the front and stored as 16 bytes (out has room: at most k1 - k0 entries are
@@ -145,7 +128,8 @@ __attribute__((target("avx2,popcnt"))) std::uint32_t* scan_avx2(const Scan& p, d
     const int in = _mm256_movemask_pd(_mm256_cmp_pd(r2, rc2, _CMP_LT_OQ));
     const __m256i e = _mm256_or_si256(slot, _mm256_slli_epi64(code, FluidNeighbors::kSlotBits));
     const __m128i e32 = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(e, pack));
-    const __m128i shuf = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.b[in]));
+    const __m128i shuf =
+        _mm_load_si128(reinterpret_cast<const __m128i*>(simd::kCompress4.shuffle[in]));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_shuffle_epi8(e32, shuf));
     out += __builtin_popcount(static_cast<unsigned>(in));
     slot = _mm256_add_epi64(slot, step);
@@ -207,25 +191,15 @@ __attribute__((target("avx512f,avx512vl,popcnt"))) std::uint32_t* scan_avx512(
 #if !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
-// The widest the CPU has; SPHLUB_FLUID_SIMD=4 caps it at AVX2, =2 or 0 takes the scalar scan
-// (as the fluid's pair passes, sph/fluid_pairs.cpp; the list is the same in every case).
-const int kScanWidth = [] {
-  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
-  const int want = env != nullptr ? std::atoi(env) : 8;
-  __builtin_cpu_init();
-  const bool avx2 = __builtin_cpu_supports("avx2") != 0;
-  if (want == 0 || want == 2 || !avx2) return 1;
-  if (want == 4 || !__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512vl"))
-    return 4;
-  return 8;
-}();
 #endif
 
 std::uint32_t* scan(const Scan& p, double xi, double yi, double zi, int k0, int k1,
                     std::uint32_t* out) {
 #if defined(__GNUC__) && defined(__x86_64__)
-  if (kScanWidth == 8) return scan_avx512(p, xi, yi, zi, k0, k1, out);
-  if (kScanWidth == 4) return scan_avx2(p, xi, yi, zi, k0, k1, out);
+  // the instruction set of the fluid's pair passes (simd::width(); the list is the same in every
+  // case)
+  if (simd::width() == 8) return scan_avx512(p, xi, yi, zi, k0, k1, out);
+  if (simd::width() == 4) return scan_avx2(p, xi, yi, zi, k0, k1, out);
 #endif
   return scan_scalar(p, xi, yi, zi, k0, k1, out);
 }
@@ -541,8 +515,8 @@ void FluidNeighbors::group_rows(int n_groups, const RowGrouper& group,
       // the groups present (most rows hold two or three)
       std::uint32_t present = 0;
       for (std::int64_t k = 0; k < m; ++k) present |= 1u << g[static_cast<std::size_t>(k)];
-      std::int64_t end = b;
       if ((present & (present - 1)) == 0) {  // one group (or none): the row as it stands
+        std::int64_t end = b;
         for (std::size_t u = 0; u < ng; ++u) {
           if ((present >> u) & 1u) end = b + m;
           ends[u * order_.size() + static_cast<std::size_t>(s)] = end;

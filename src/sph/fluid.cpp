@@ -228,22 +228,25 @@ void SphFluid<Kernel>::forces(FluidState& s, std::vector<Vec3>& acc, bool walls)
       double* tq = tq_simd_.data() + static_cast<std::size_t>(t) * 4 * (nbody + 1) + 4;
       // the passes of each group block by block of rows, so that a block's entries and most of
       // its neighbours' data are still in cache for the next group's pass
+      // the parts of the rows of each group with force
+      const auto part = [&](const std::int64_t* begins, const std::int64_t* ends) {
+        fluid_pairs::Rows r = rows;
+        r.begins = begins;
+        r.ends = ends;
+        return r;
+      };
+      const fluid_pairs::Rows ff = part(nullptr, group_end(kFluidFluid)),
+                              fw = part(group_end(kFluidFluid), group_end(kFluidWall)),
+                              fs = part(group_end(kFluidWall), group_end(kFluidSphere)),
+                              rr = part(group_end(kFluidSphere), group_end(kRigidRigid));
       constexpr int kBlock = 128;
       for (int b0 = lo; b0 < hi; b0 += kBlock) {
         const int b1 = std::min(hi, b0 + kBlock);
-        fluid_pairs::Rows part = rows;
-        part.ends = group_end(kFluidFluid);
-        fluid_pairs::force_rows(part, kc_, vc.a, vc.b, b0, b1, b);
-        part.begins = group_end(kFluidFluid);
-        part.ends = group_end(kFluidWall);
-        fluid_pairs::wall_rows(part, kc_, vc.a, vc.b, type_.data(), wbc, b0, b1, b, wall);
+        fluid_pairs::force_rows(ff, kc_, vc.a, vc.b, b0, b1, b);
+        fluid_pairs::wall_rows(fw, kc_, vc.a, vc.b, type_.data(), wbc, b0, b1, b, wall);
         if (nbody > 0) {  // without spheres the last two groups are empty
-          part.begins = group_end(kFluidWall);
-          part.ends = group_end(kFluidSphere);
-          fluid_pairs::sphere_rows(part, kc_, vc.a, vc.b, type_.data(), sbc, b0, b1, b, tq);
-          part.begins = group_end(kFluidSphere);
-          part.ends = group_end(kRigidRigid);
-          fluid_pairs::rigid_rows(part, kc_, vc.a, vc.b, type_.data(), body_off_.data(), b0, b1, b,
+          fluid_pairs::sphere_rows(fs, kc_, vc.a, vc.b, type_.data(), sbc, b0, b1, b, tq);
+          fluid_pairs::rigid_rows(rr, kc_, vc.a, vc.b, type_.data(), body_off_.data(), b0, b1, b,
                                   wall, tq);
         }
       }

@@ -233,26 +233,25 @@ class SphFluid {
   void force_rows_scalar(int lo, int hi, double* b, bool walls,
                          const sph_terms::ViscousCoefficients& vc, Vec3& wf0, Vec3& wf1,
                          Vec3* torq) const;
-  // The kind of pair (s, t) of slots, by type_ (kFluidFluid ... kNoPair); rigid pairs as the
-  // scalar loop decides.
-  int pair_group(std::int32_t s, std::int32_t t) const { return pair_group_of(type_[s], type_[t]); }
-  int pair_group_of(int a, int c) const {
+  // The kind of pair (kFluidFluid ... kNoPair) of two slots of types a and c (type_); rigid
+  // pairs as the scalar loop decides.
+  int pair_group(int a, int c) const {
     if (a < 0 && c < 0) return kFluidFluid;
     if ((a < 0) != (c < 0)) return (a >= 2 || c >= 2) ? kFluidSphere : kFluidWall;
     if (a == c) return kOneBody;
     if ((a < 2 && c < 2) || !p_.model.sphere_sph_pairs) return kNoPair;
     return kRigidRigid;
   }
-  // pair_group(s, t) for a slot s of type a and the three classes of t (fluid, wall, sphere:
-  // type < 0, 0 or 1, >= 2) when t is not of type a.
+  // pair_group(a, c) for the three classes of c (fluid, wall, sphere: type < 0, 0 or 1, >= 2)
+  // when c differs from a.
   struct PairGroupTable {
     std::uint8_t group[3];
   };
   PairGroupTable pair_group_table(int a) const {
     const int fluid = -1, wall = a == 0 ? 1 : 0, sphere = a == 2 ? 3 : 2;  // of another type
-    return {{static_cast<std::uint8_t>(pair_group_of(a, fluid)),
-             static_cast<std::uint8_t>(pair_group_of(a, wall)),
-             static_cast<std::uint8_t>(pair_group_of(a, sphere))}};
+    return {{static_cast<std::uint8_t>(pair_group(a, fluid)),
+             static_cast<std::uint8_t>(pair_group(a, wall)),
+             static_cast<std::uint8_t>(pair_group(a, sphere))}};
   }
   // The number density of each slot from its kOneBody pairs, at the build's positions (constant
   // under the bodies' rigid motion, so the density pass takes it as it stands).

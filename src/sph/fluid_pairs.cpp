@@ -16,8 +16,8 @@
 
 #include <cmath>
 #include <cstddef>
-#include <cstdlib>
 
+#include "core/simd.hpp"
 #include "neighbor/fluid_neighbors.hpp"
 
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && defined(__SSE2__)
@@ -120,32 +120,13 @@ inline void scatter_sub(double* const dst[2], vd FX, vd FY, vd FZ) {
 #endif
 namespace avx2 {
 constexpr int kW = 4;
-// compress_scalar's contract by one byte shuffle, from a table of the 16 lane masks.
-struct CompressTable {
-  alignas(16) std::uint8_t shuffle[16][16];
-  int count[16];
-};
-constexpr CompressTable make_compress_table() {
-  CompressTable t{};
-  for (int mask = 0; mask < 16; ++mask) {
-    int k = 0;
-    for (int l = 0; l < 4; ++l) {
-      if (((mask >> l) & 1) == 0) continue;
-      for (int byte = 0; byte < 4; ++byte)
-        t.shuffle[mask][4 * k + byte] = static_cast<std::uint8_t>(4 * l + byte);
-      ++k;
-    }
-    for (int i = 4 * k; i < 16; ++i) t.shuffle[mask][i] = 0x80;  // zero
-    t.count[mask] = k;
-  }
-  return t;
-}
-constexpr CompressTable kCompress = make_compress_table();
+// compress_scalar's contract by one byte shuffle (simd::kCompress4).
 inline int compress(const std::uint32_t* src, unsigned bits, std::uint32_t* dst) {
   const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src));
-  const __m128i sh = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.shuffle[bits]));
+  const __m128i sh =
+      _mm_load_si128(reinterpret_cast<const __m128i*>(simd::kCompress4.shuffle[bits]));
   _mm_storeu_si128(reinterpret_cast<__m128i*>(dst), _mm_shuffle_epi8(v, sh));
-  return kCompress.count[bits];
+  return simd::kCompress4.count[bits];
 }
 typedef double vd __attribute__((vector_size(32)));
 typedef long long vm __attribute__((vector_size(32)));
@@ -313,21 +294,8 @@ inline void scatter_sub(double* const dst[8], vd FX, vd FY, vd FZ) {
 #endif
 
 namespace {
-// SPHLUB_FLUID_SIMD=2: SSE2, =4: AVX2 (otherwise the widest the CPU has).
 enum class Isa { kSse2, kAvx2, kAvx512 };
-Isa pick_isa() {
-  const char* env = std::getenv("SPHLUB_FLUID_SIMD");
-  const int want = env != nullptr ? std::atoi(env) : 8;
-  __builtin_cpu_init();
-  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  const bool avx512 = avx2 && __builtin_cpu_supports("avx512f") &&
-                      __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                      __builtin_cpu_supports("popcnt");
-  if (want == 2 || !avx2) return Isa::kSse2;
-  if (want == 4 || !avx512) return Isa::kAvx2;
-  return Isa::kAvx512;
-}
-const Isa kIsa = pick_isa();
+const Isa kIsa = simd::width() == 8 ? Isa::kAvx512 : simd::width() == 4 ? Isa::kAvx2 : Isa::kSse2;
 }  // namespace
 
 #define SPHLUB_FLUID_DISPATCH(call) \
